@@ -1,0 +1,229 @@
+//! The two pushouts of a DPO step, done in place on a copy of the state: remove what `L`
+//! deletes (the pushout complement `D`), then add and glue what `R` adds (the pushout `H`).
+//! Columns are shared with the old state until touched, so the cost follows the change.
+
+use crate::cset::{CSet, Part, UNDEF};
+use crate::rewrite::{Match, RewriteError, Rewritten, Rule};
+use crate::schema::{AttrTypeId, ObId};
+use crate::value::Value;
+
+/// Parts whose ids we follow through pop-and-swap removals.
+#[derive(Default)]
+struct Tracker {
+    slots: Vec<(ObId, Part)>,
+    moves: Vec<(ObId, Part, Part)>,
+}
+
+impl Tracker {
+    fn track(&mut self, ob: ObId, x: Part) -> usize {
+        self.slots.push((ob, x));
+        self.slots.len() - 1
+    }
+    fn get(&self, slot: usize) -> Part {
+        self.slots[slot].1
+    }
+    /// Removes part `x` of `ob` from `h`, following the part that moves into its place.
+    fn remove(&mut self, h: &mut CSet, ob: ObId, x: Part) {
+        for s in self.slots.iter_mut().filter(|s| **s == (ob, x)) {
+            s.1 = UNDEF;
+        }
+        if let Some(last) = h.remove_part(ob, x) {
+            self.moved(ob, last, x);
+        }
+    }
+    /// Identifies part `from` with `into` in `h`.
+    fn merge(&mut self, h: &mut CSet, ob: ObId, from: Part, into: Part) {
+        for s in self.slots.iter_mut().filter(|s| **s == (ob, from)) {
+            s.1 = into;
+        }
+        if let Some(last) = h.merge_part(ob, from, into) {
+            self.moved(ob, last, from);
+        }
+    }
+    fn moved(&mut self, ob: ObId, from: Part, to: Part) {
+        for s in self.slots.iter_mut().filter(|s| **s == (ob, from)) {
+            s.1 = to;
+        }
+        self.moves.push((ob, from, to));
+    }
+}
+
+/// Rewrites `x` at `m` (the gluing conditions must already hold).
+pub(crate) fn apply(rule: &Rule, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+    let schema = x.schema().clone();
+    let s = &*schema;
+    let mut h = x.clone();
+    let mut tr = Tracker::default();
+    // Follow the images of the glue K through the removals.
+    let k_slots: Vec<Vec<usize>> = s
+        .obs()
+        .map(|o| rule.glue.parts(o).map(|k| tr.track(o, m.at(o, rule.l.at(o, k)))).collect())
+        .collect();
+    // The pushout complement: delete m(L \ l(K)), detaching first, then largest id first.
+    let mut deleted = Vec::new();
+    for o in s.obs() {
+        let mut dels: Vec<Part> = rule.lhs.parts(o).filter(|&p| !rule.is_kept(o, p)).map(|p| m.at(o, p)).collect();
+        dels.sort_unstable();
+        dels.dedup();
+        for &d in &dels {
+            for &hm in s.homs_out(o) {
+                h.set_subpart(d, hm, UNDEF);
+            }
+            deleted.push((o, d));
+        }
+    }
+    for o in s.obs().rev() {
+        let mut dels: Vec<Part> = deleted.iter().filter(|(ob, _)| *ob == o).map(|&(_, d)| d).collect();
+        dels.sort_unstable_by(|a, b| b.cmp(a));
+        for d in dels {
+            tr.remove(&mut h, o, d);
+        }
+    }
+    // The pushout: each R part is the glued image of its K preimages, or new.
+    let mut merged = Vec::new();
+    let mut r_slots: Vec<Vec<Option<usize>>> = Vec::new();
+    for o in s.obs() {
+        let mut row = Vec::new();
+        for p in rule.rhs.parts(o) {
+            let pre: Vec<usize> = rule.glue.parts(o).filter(|&k| rule.r.at(o, k) == p).map(|k| k_slots[o.idx()][k as usize]).collect();
+            row.push(pre.first().copied());
+            for &other in pre.iter().skip(1) {
+                let (into, from) = (tr.get(pre[0]), tr.get(other));
+                if from != into {
+                    merge_attrs(&mut h, o, from, into)?;
+                    merged.push((o, x_id(rule, m, o, other, &k_slots), x_id(rule, m, o, pre[0], &k_slots)));
+                    tr.merge(&mut h, o, from, into);
+                }
+            }
+        }
+        r_slots.push(row);
+    }
+    let mut added_slots = Vec::new();
+    for o in s.obs() {
+        for p in rule.rhs.parts(o) {
+            if r_slots[o.idx()][p as usize].is_none() {
+                let id = h.add_part(o);
+                let slot = tr.track(o, id);
+                r_slots[o.idx()][p as usize] = Some(slot);
+                added_slots.push(slot);
+            }
+        }
+    }
+    let r_img = |tr: &Tracker, o: ObId, p: Part| tr.get(r_slots[o.idx()][p as usize].expect("every R part placed"));
+    for &slot in &added_slots {
+        let (o, _) = tr.slots[slot];
+        let p = rule.rhs.parts(o).find(|&p| r_slots[o.idx()][p as usize] == Some(slot)).expect("slot of an R part");
+        for &hm in s.homs_out(o) {
+            let c = s.hom(hm).codom;
+            let y = r_img(&tr, c, rule.rhs.subpart(p, hm));
+            h.set_subpart(tr.get(slot), hm, y);
+        }
+    }
+    fill_attributes(rule, m, &mut h, &tr, &r_slots)?;
+    merge_duplicates(&mut h, &mut tr, &added_slots);
+    let rhs_images = s.obs().map(|o| rule.rhs.parts(o).map(|p| r_img(&tr, o, p)).collect()).collect();
+    let added = added_slots.iter().map(|&sl| tr.slots[sl]).filter(|&(_, id)| id != UNDEF).collect();
+    Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves })
+}
+
+/// The id in `x` of the K part behind a tracker slot (for reporting merges).
+fn x_id(rule: &Rule, m: &Match, o: ObId, slot: usize, k_slots: &[Vec<usize>]) -> Part {
+    let k = k_slots[o.idx()].iter().position(|&s| s == slot).expect("a K slot") as Part;
+    m.at(o, rule.l.at(o, k))
+}
+
+/// Checks that two parts being identified agree on their attributes; a variable gives way
+/// to a value.
+fn merge_attrs(h: &mut CSet, o: ObId, from: Part, into: Part) -> Result<(), RewriteError> {
+    let schema = h.schema().clone();
+    for &a in schema.attrs_of(o) {
+        let (vf, vi) = (h.attr(from, a).clone(), h.attr(into, a).clone());
+        match (vf.is_var(), vi.is_var()) {
+            (false, false) if vf != vi => {
+                return Err(RewriteError::AttrConflict { attr: schema.attr(a).name.clone(), a: vi.to_string(), b: vf.to_string() })
+            }
+            (false, true) => h.set_attr(into, a, vf),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Sets the attributes of added parts from `R` (constants, or the values the match bound to
+/// the glue's variables), then applies the rule's computed updates.
+fn fill_attributes(
+    rule: &Rule,
+    m: &Match,
+    h: &mut CSet,
+    tr: &Tracker,
+    r_slots: &[Vec<Option<usize>>],
+) -> Result<(), RewriteError> {
+    let schema = h.schema().clone();
+    let s = &*schema;
+    let lookup = |t: AttrTypeId, i: u32| m.var(t, i);
+    // What each variable of R stands for in H.
+    let mut r_var: Vec<Vec<Option<Value>>> = s.attrtypes().map(|t| vec![None; rule.rhs.n_vars(t) as usize]).collect();
+    for t in s.attrtypes() {
+        for (k, rv) in rule.r.var_components[t.idx()].iter().enumerate() {
+            if let Value::Var(j) = rv {
+                let lv = &rule.l.var_components[t.idx()][k];
+                let v = match lv {
+                    Value::Var(i) => lookup(t, *i),
+                    c => Some(c.clone()),
+                };
+                r_var[t.idx()][*j as usize] = v;
+            }
+        }
+    }
+    let added = |o: ObId, p: Part| {
+        !rule.glue.parts(o).any(|k| rule.r.at(o, k) == p)
+    };
+    for a in s.attrs() {
+        let (o, t) = (s.attr(a).dom, s.attr_codom(a));
+        for p in rule.rhs.parts(o) {
+            let id = tr.get(r_slots[o.idx()][p as usize].expect("placed"));
+            let v = match rule.rhs.attr(p, a) {
+                Value::Var(j) => match r_var[t.idx()][*j as usize].clone() {
+                    Some(v) => v,
+                    None if added(o, p) => {
+                        let fresh = Value::Var(h.add_var(t));
+                        r_var[t.idx()][*j as usize] = Some(fresh.clone());
+                        fresh
+                    }
+                    None => continue,
+                },
+                c => c.clone(),
+            };
+            let updated = rule.updates.iter().any(|u| u.ob == o && u.part == p && u.attr == a);
+            if !added(o, p) && !updated && !v.is_var() && *h.attr(id, a) != v {
+                return Err(RewriteError::AttrConflict { attr: s.attr(a).name.clone(), a: h.attr(id, a).to_string(), b: v.to_string() });
+            }
+            if added(o, p) {
+                h.set_attr(id, a, v);
+            }
+        }
+    }
+    for u in &rule.updates {
+        let v = u.expr.eval(&lookup).map_err(|err| RewriteError::Eval { attr: s.attr(u.attr).name.clone(), err })?;
+        let id = tr.get(r_slots[u.ob.idx()][u.part as usize].expect("placed"));
+        h.set_attr(id, u.attr, v);
+    }
+    Ok(())
+}
+
+/// Set semantics for relations declared `unique`: an added part that duplicates an existing
+/// one is identified with it (adding a present fact changes nothing).
+fn merge_duplicates(h: &mut CSet, tr: &mut Tracker, added_slots: &[usize]) {
+    let schema = h.schema().clone();
+    for u in schema.uniques() {
+        for &slot in added_slots {
+            let (o, id) = tr.slots[slot];
+            if o != u.ob || id == UNDEF {
+                continue;
+            }
+            if let Some(existing) = h.duplicate_of(o, id, &u.homs) {
+                tr.merge(h, o, id, existing);
+            }
+        }
+    }
+}

@@ -1,0 +1,160 @@
+//! Isomorphism of C-sets: an isomorphism-invariant hash by colour refinement over the
+//! category of elements, and an exact isomorphism test that searches only among parts of the
+//! same colour. The planner uses both to identify states that differ only in anonymous ids.
+
+use crate::cset::{CSet, Part};
+use crate::hom::{HomOptions, SearchPlan};
+use crate::morphism::Morphism;
+use crate::value::Value;
+use rustc_hash::{FxHashMap, FxHasher};
+use std::hash::{Hash, Hasher};
+use std::ops::ControlFlow;
+
+/// Per object type, per part: a colour that isomorphisms preserve.
+pub type Colours = Vec<Vec<u64>>;
+
+fn hash_of(f: impl FnOnce(&mut FxHasher)) -> u64 {
+    let mut h = FxHasher::default();
+    f(&mut h);
+    h.finish()
+}
+
+/// Colours parts by refinement: start from type, label (if `labels`) and attribute values
+/// (variables all look alike), then repeatedly mix in the colours of each part's images and
+/// preimages, until the partition stops splitting.
+pub fn colours(x: &CSet, labels: bool) -> Colours {
+    let s = x.schema();
+    let mut col: Colours = s
+        .obs()
+        .map(|o| {
+            x.parts(o)
+                .map(|p| {
+                    hash_of(|h| {
+                        o.hash(h);
+                        if labels {
+                            x.label(o, p).hash(h);
+                        }
+                        for &a in s.attrs_of(o) {
+                            match x.attr(p, a) {
+                                Value::Var(_) => 0u8.hash(h),
+                                v => v.hash(h),
+                            }
+                        }
+                    })
+                })
+                .collect()
+        })
+        .collect();
+    let mut classes = count_classes(&col);
+    for _ in 0..x.size().max(1) {
+        let next: Colours = s
+            .obs()
+            .map(|o| {
+                x.parts(o)
+                    .map(|p| {
+                        hash_of(|h| {
+                            col[o.idx()][p as usize].hash(h);
+                            for &hm in s.homs_out(o) {
+                                col[s.hom(hm).codom.idx()][x.subpart(p, hm) as usize].hash(h);
+                            }
+                            for &hm in s.homs_in(o) {
+                                let d = s.hom(hm).dom;
+                                let mut inc: Vec<u64> = x.incident(p, hm).iter().map(|&z| col[d.idx()][z as usize]).collect();
+                                inc.sort_unstable();
+                                inc.hash(h);
+                            }
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let n = count_classes(&next);
+        col = next;
+        if n == classes {
+            break;
+        }
+        classes = n;
+    }
+    col
+}
+
+fn count_classes(col: &Colours) -> usize {
+    col.iter()
+        .map(|c| {
+            let mut v = c.clone();
+            v.sort_unstable();
+            v.dedup();
+            v.len()
+        })
+        .sum()
+}
+
+/// A hash equal for isomorphic C-sets (and, with `labels`, for label-preserving ones).
+pub fn invariant_hash(x: &CSet, labels: bool) -> u64 {
+    invariant_hash_of(x, &colours(x, labels))
+}
+
+/// The invariant hash from precomputed colours.
+pub fn invariant_hash_of(x: &CSet, col: &Colours) -> u64 {
+    hash_of(|h| {
+        for (o, c) in col.iter().enumerate() {
+            let mut v = c.clone();
+            v.sort_unstable();
+            o.hash(h);
+            v.hash(h);
+        }
+        for t in x.schema().attrtypes() {
+            x.n_vars(t).hash(h);
+        }
+    })
+}
+
+/// Returns every isomorphism `a -> b` (label-preserving if `labels`), searching only among
+/// parts of equal colour; stops after `limit`.
+pub fn isomorphisms(a: &CSet, b: &CSet, labels: bool, limit: usize) -> Vec<Morphism> {
+    let (ca, cb) = (colours(a, labels), colours(b, labels));
+    let mut out = Vec::new();
+    let s = a.schema();
+    for o in s.obs() {
+        let mut x = ca[o.idx()].clone();
+        let mut y = cb[o.idx()].clone();
+        x.sort_unstable();
+        y.sort_unstable();
+        if x != y {
+            return out;
+        }
+    }
+    // Candidate lists: the parts of b of each colour, sorted.
+    let by_colour: Vec<FxHashMap<u64, Vec<Part>>> = s
+        .obs()
+        .map(|o| {
+            let mut m: FxHashMap<u64, Vec<Part>> = FxHashMap::default();
+            for p in b.parts(o) {
+                m.entry(cb[o.idx()][p as usize]).or_default().push(p);
+            }
+            m
+        })
+        .collect();
+    let cands = |o: crate::schema::ObId, p: Part| by_colour[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
+    let opts = HomOptions { labels, ..HomOptions::iso() };
+    let plan = SearchPlan::compile(a, &opts, &[]);
+    let _ = plan.run(b, &[], Some(&cands), &mut |m| {
+        out.push(m.to_morphism());
+        if out.len() >= limit {
+            ControlFlow::Break(())
+        } else {
+            ControlFlow::Continue(())
+        }
+    });
+    out
+}
+
+/// Returns an isomorphism `a -> b`, if they are isomorphic.
+pub fn isomorphism(a: &CSet, b: &CSet, labels: bool) -> Option<Morphism> {
+    isomorphisms(a, b, labels, 1).into_iter().next()
+}
+
+/// Whether `a` and `b` are isomorphic.
+pub fn is_isomorphic(a: &CSet, b: &CSet, labels: bool) -> bool {
+    isomorphism(a, b, labels).is_some()
+}

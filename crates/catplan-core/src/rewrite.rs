@@ -1,0 +1,569 @@
+//! Double-pushout (DPO) rewriting of C-sets, as AlgebraicRewriting's `rewrite_match`:
+//!
+//! ```text
+//!      L <--l-- K --r--> R
+//!      |m       |        |
+//!      v        v        v
+//!      X <----- D -----> H
+//! ```
+//!
+//! A rule is a span `L <-l- K -r-> R` (precondition, glue, effect). A match `m : L -> X` that
+//! satisfies the gluing conditions has a pushout complement `D` (X minus what L deletes), and
+//! the result `H` is the pushout of `D <- K -> R` (D plus what R adds, glued along K).
+//! Negative application conditions (NACs) reject matches that extend to a forbidden pattern.
+
+use crate::cset::{CSet, Part, UNDEF};
+use crate::expr::{EvalError, Expr};
+use crate::hom::{Assignment, HomOptions, ObSet, SearchPlan};
+use crate::morphism::Morphism;
+use crate::schema::{AttrId, AttrTypeId, HomId, ObId};
+use crate::value::Value;
+use std::ops::ControlFlow;
+use thiserror::Error;
+
+/// A negative application condition: a pattern `N` extending `L` along `map : L -> N`; a
+/// match is rejected when it extends to `N` monically.
+#[derive(Clone, Debug)]
+pub struct Nac {
+    /// The forbidden pattern.
+    pub n: CSet,
+    /// How the rule's left-hand side sits inside it.
+    pub map: Morphism,
+}
+
+/// An attribute of an effect part computed from the match: `set x.attr = expr`.
+#[derive(Clone, Debug)]
+pub struct Update {
+    /// The part of `R`.
+    pub ob: ObId,
+    /// Its id in `R`.
+    pub part: Part,
+    /// The attribute.
+    pub attr: AttrId,
+    /// The value, over the variables of `L`.
+    pub expr: Expr,
+}
+
+/// A DPO rewrite rule `L <-l- K -r-> R` with its application conditions.
+///
+/// # Invariants
+/// `l` is monic and natural, `r` is natural (checked by [`Rule::new`]).
+#[derive(Clone, Debug)]
+pub struct Rule {
+    /// The rule's name.
+    pub name: String,
+    /// The precondition pattern.
+    pub lhs: CSet,
+    /// The glue: what the rule keeps.
+    pub glue: CSet,
+    /// The effect pattern.
+    pub rhs: CSet,
+    /// `l : K -> L`.
+    pub l: Morphism,
+    /// `r : K -> R`.
+    pub r: Morphism,
+    /// Negative application conditions.
+    pub nacs: Vec<Nac>,
+    /// Object types on which matches must be injective (default: all).
+    pub monic: ObSet,
+    /// Pairs of `L` parts that may share an image (`nonmonic x, y`).
+    pub shared: Vec<(ObId, Part, Part)>,
+    /// Guards over `L`'s variables; all must hold.
+    pub guards: Vec<Expr>,
+    /// Computed attributes of `R` parts.
+    pub updates: Vec<Update>,
+    /// The cost of one application (default 1).
+    pub cost: f64,
+    /// Per object type, per `L` part: whether `l` hits it (kept) or not (deleted).
+    kept: Vec<Vec<bool>>,
+}
+
+/// Why a rule is malformed.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum RuleError {
+    /// `l` or `r` is not a homomorphism.
+    #[error("{which} is not a homomorphism: {err}")]
+    NotNatural {
+        /// Which leg.
+        which: &'static str,
+        /// What fails.
+        err: crate::error::MorphismError,
+    },
+    /// `l` identifies two kept parts.
+    #[error("l : K -> L must be monic (the glue may not identify parts of the precondition)")]
+    LeftNotMonic,
+    /// A NAC's map is not a homomorphism `L -> N`.
+    #[error("negative condition {index}: {err}")]
+    BadNac {
+        /// Which NAC (0-based).
+        index: usize,
+        /// What fails.
+        err: crate::error::MorphismError,
+    },
+}
+
+/// A reason a match cannot be used: a violated gluing condition, a NAC or a guard.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum Violation {
+    /// Two parts of `L`, at least one deleted, land on one part of the state.
+    Identification {
+        /// Their object type.
+        ob: ObId,
+        /// The two parts of `L`.
+        parts: (Part, Part),
+        /// The shared image.
+        image: Part,
+    },
+    /// A part that survives would point at a deleted part.
+    Dangling {
+        /// The morphism along which it points.
+        hom: HomId,
+        /// The surviving part of the state (of `hom`'s domain).
+        part: Part,
+        /// The deleted part of the state it points at.
+        target: Part,
+    },
+    /// The match extends to a forbidden pattern.
+    Nac {
+        /// Which NAC (0-based).
+        index: usize,
+    },
+    /// A guard does not hold.
+    Guard {
+        /// Which guard (0-based).
+        index: usize,
+    },
+}
+
+impl Violation {
+    /// Describes the violation with the schema's names.
+    pub fn describe(&self, x: &CSet) -> String {
+        let s = x.schema();
+        match self {
+            Violation::Identification { ob, parts, image } => format!(
+                "identification condition: {} #{} and #{} of the pattern (at least one deleted) both match {} #{}",
+                s.ob_name(*ob),
+                parts.0 + 1,
+                parts.1 + 1,
+                s.ob_name(*ob),
+                image + 1
+            ),
+            Violation::Dangling { hom, part, target } => {
+                let h = s.hom(*hom);
+                format!(
+                    "dangling condition: {} #{} would point along `{}` at the deleted {} #{}",
+                    s.ob_name(h.dom),
+                    part + 1,
+                    h.name,
+                    s.ob_name(h.codom),
+                    target + 1
+                )
+            }
+            Violation::Nac { index } => format!("negative application condition {} holds", index + 1),
+            Violation::Guard { index } => format!("guard {} does not hold", index + 1),
+        }
+    }
+}
+
+/// Why a rewrite could not be carried out.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum RewriteError {
+    /// The match is not a homomorphism `L -> X`.
+    #[error("the match is not a homomorphism: {0}")]
+    BadMatch(crate::error::MorphismError),
+    /// The match violates a gluing condition (all violations listed).
+    #[error("the match violates the gluing conditions: {}", .descriptions.join("; "))]
+    Gluing {
+        /// The violations.
+        violations: Vec<Violation>,
+        /// Their descriptions.
+        descriptions: Vec<String>,
+    },
+    /// Gluing forces two different values of an attribute together.
+    #[error("`{attr}` would be both {a} and {b}")]
+    AttrConflict {
+        /// The attribute.
+        attr: String,
+        /// One value.
+        a: String,
+        /// The other.
+        b: String,
+    },
+    /// A computed attribute has no value.
+    #[error("computing `{attr}`: {err}")]
+    Eval {
+        /// The attribute.
+        attr: String,
+        /// Why.
+        err: EvalError,
+    },
+}
+
+/// A match of a rule's left-hand side in a state: the image of every part and variable.
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
+pub struct Match {
+    /// The morphism `L -> X`.
+    pub morphism: Morphism,
+}
+
+impl Match {
+    /// The image of a part of `L`.
+    pub fn at(&self, ob: ObId, x: Part) -> Part {
+        self.morphism.at(ob, x)
+    }
+    /// The value a variable of `L` is bound to.
+    pub fn var(&self, t: AttrTypeId, i: u32) -> Option<Value> {
+        self.morphism.var_components.get(t.idx()).and_then(|c| c.get(i as usize)).cloned()
+    }
+}
+
+/// The outcome of a rewrite: the new state and how the old one maps into it.
+#[derive(Clone, Debug)]
+pub struct Rewritten {
+    /// The new state `H`.
+    pub state: CSet,
+    /// Parts of `X` that were deleted (ids in `X`).
+    pub deleted: Vec<(ObId, Part)>,
+    /// Parts of `H` that the rule created (ids in `H`).
+    pub added: Vec<(ObId, Part)>,
+    /// Parts of `X` identified into another (`from`, `into`, ids in `X`).
+    pub merged: Vec<(ObId, Part, Part)>,
+    /// The image in `H` of every part of `R`.
+    pub rhs_images: Vec<Vec<Part>>,
+    /// Renumberings done by removals, in order: part `from` of `ob` now has id `to`.
+    pub moves: Vec<(ObId, Part, Part)>,
+}
+
+impl Rewritten {
+    /// The id in `H` of a part of `X`, or `None` if it was deleted or merged away.
+    pub fn image_of(&self, ob: ObId, x: Part) -> Option<Part> {
+        if self.deleted.contains(&(ob, x)) || self.merged.iter().any(|&(o, f, _)| o == ob && f == x) {
+            return None;
+        }
+        let mut at = x;
+        for &(o, from, to) in &self.moves {
+            if o == ob && from == at {
+                at = to;
+            }
+        }
+        Some(at)
+    }
+}
+
+impl Rule {
+    /// Makes a rule from its span, checking that `l` is monic and both legs are natural.
+    ///
+    /// # Errors
+    /// [`RuleError`] naming the leg and the failing square.
+    pub fn new(name: &str, lhs: CSet, glue: CSet, rhs: CSet, l: Morphism, r: Morphism) -> Result<Rule, RuleError> {
+        l.check(&glue, &lhs).map_err(|err| RuleError::NotNatural { which: "l : K -> L", err })?;
+        r.check(&glue, &rhs).map_err(|err| RuleError::NotNatural { which: "r : K -> R", err })?;
+        if !l.components.iter().all(|c| {
+            let mut v = c.clone();
+            v.sort_unstable();
+            v.windows(2).all(|w| w[0] != w[1])
+        }) {
+            return Err(RuleError::LeftNotMonic);
+        }
+        let s = lhs.schema().clone();
+        let kept = s
+            .obs()
+            .map(|o| {
+                let mut k = vec![false; lhs.n_parts(o) as usize];
+                for &x in &l.components[o.idx()] {
+                    k[x as usize] = true;
+                }
+                k
+            })
+            .collect();
+        Ok(Rule {
+            name: name.into(),
+            lhs,
+            glue,
+            rhs,
+            l,
+            r,
+            nacs: Vec::new(),
+            monic: ObSet::All,
+            shared: Vec::new(),
+            guards: Vec::new(),
+            updates: Vec::new(),
+            cost: 1.0,
+            kept,
+        })
+    }
+
+    /// Adds a negative application condition.
+    ///
+    /// # Errors
+    /// [`RuleError::BadNac`] if `map` is not a homomorphism `L -> N`.
+    pub fn add_nac(&mut self, n: CSet, map: Morphism) -> Result<(), RuleError> {
+        map.check(&self.lhs, &n).map_err(|err| RuleError::BadNac { index: self.nacs.len(), err })?;
+        self.nacs.push(Nac { n, map });
+        Ok(())
+    }
+
+    /// Whether part `x` of `L` is kept (in the image of `l`).
+    pub fn is_kept(&self, ob: ObId, x: Part) -> bool {
+        self.kept[ob.idx()][x as usize]
+    }
+
+    /// The search options for matches of this rule.
+    pub fn hom_options(&self) -> HomOptions {
+        HomOptions { monic: self.monic.clone(), shared: self.shared.clone(), ..Default::default() }
+    }
+
+    /// Compiles the rule's searches (its match and its NACs) for reuse across states.
+    pub fn compile(&self) -> CompiledRule<'_> {
+        let plan = SearchPlan::compile(&self.lhs, &self.hom_options(), &[]);
+        let nacs = self
+            .nacs
+            .iter()
+            .map(|nac| {
+                let s = self.lhs.schema();
+                let bound: Vec<(ObId, Part)> = s
+                    .obs()
+                    .flat_map(|o| {
+                        let mut v: Vec<Part> = nac.map.components[o.idx()].clone();
+                        v.sort_unstable();
+                        v.dedup();
+                        v.into_iter().map(move |x| (o, x))
+                    })
+                    .collect();
+                let mut bound_vars = Vec::new();
+                for t in s.attrtypes() {
+                    for v in &nac.map.var_components[t.idx()] {
+                        if let Value::Var(i) = v {
+                            if !bound_vars.contains(&(t, *i)) {
+                                bound_vars.push((t, *i));
+                            }
+                        }
+                    }
+                }
+                let plan = SearchPlan::compile_with_vars(&nac.n, &HomOptions::monic(), &bound, &bound_vars);
+                NacPlan { plan, bound, bound_vars }
+            })
+            .collect();
+        CompiledRule { rule: self, plan, nacs }
+    }
+
+    /// All gluing-condition violations of a match (none means the rewrite exists).
+    pub fn gluing_violations(&self, x: &CSet, m: &dyn Fn(ObId, Part) -> Part) -> Vec<Violation> {
+        let mut out = Vec::new();
+        let _ = self.check_gluing(x, m, &mut |v| {
+            out.push(v);
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// Reports gluing violations to `f` until it breaks.
+    fn check_gluing(
+        &self,
+        x: &CSet,
+        m: &dyn Fn(ObId, Part) -> Part,
+        f: &mut dyn FnMut(Violation) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let s = self.lhs.schema();
+        for o in s.obs() {
+            let n = self.lhs.n_parts(o);
+            for a in 0..n {
+                for b in a + 1..n {
+                    if m(o, a) == m(o, b) && !(self.is_kept(o, a) && self.is_kept(o, b)) {
+                        f(Violation::Identification { ob: o, parts: (a, b), image: m(o, a) })?;
+                    }
+                }
+            }
+        }
+        for o in s.obs() {
+            for d in self.lhs.parts(o).filter(|&d| !self.is_kept(o, d)) {
+                let y = m(o, d);
+                for &h in s.homs_in(o) {
+                    let c = s.hom(h).dom;
+                    for &z in x.incident(y, h) {
+                        let deleted_too = self.lhs.parts(c).any(|w| !self.is_kept(c, w) && m(c, w) == z);
+                        if !deleted_too {
+                            f(Violation::Dangling { hom: h, part: z, target: y })?;
+                        }
+                    }
+                }
+            }
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Carries out the rewrite at a match that satisfies the gluing conditions.
+    ///
+    /// # Errors
+    /// [`RewriteError::Gluing`] listing every violation; attribute conflicts; failed
+    /// computations of updated attributes.
+    pub fn rewrite(&self, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+        m.morphism.check(&self.lhs, x).map_err(RewriteError::BadMatch)?;
+        let violations = self.gluing_violations(x, &|o, p| m.at(o, p));
+        if !violations.is_empty() {
+            let descriptions = violations.iter().map(|v| v.describe(x)).collect();
+            return Err(RewriteError::Gluing { violations, descriptions });
+        }
+        crate::dpo::apply(self, x, m)
+    }
+}
+
+/// A NAC's compiled search, with the parts and variables fixed by the match.
+#[derive(Clone, Debug)]
+struct NacPlan {
+    plan: SearchPlan,
+    bound: Vec<(ObId, Part)>,
+    bound_vars: Vec<(AttrTypeId, u32)>,
+}
+
+/// A rule with its searches compiled: finds valid matches (gluing conditions, guards and NACs
+/// checked inside the search) in any number of states.
+#[derive(Clone, Debug)]
+pub struct CompiledRule<'a> {
+    /// The rule.
+    pub rule: &'a Rule,
+    plan: SearchPlan,
+    nacs: Vec<NacPlan>,
+}
+
+/// Counts of candidate matches rejected, by reason (for "why is there no match?").
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct Rejections {
+    /// Homomorphisms found before any condition.
+    pub candidates: u64,
+    /// Rejected by the identification condition.
+    pub identification: u64,
+    /// Rejected by the dangling condition.
+    pub dangling: u64,
+    /// Rejected by each NAC.
+    pub nac: Vec<u64>,
+    /// Rejected by each guard.
+    pub guard: Vec<u64>,
+    /// One example violation per reason seen.
+    pub examples: Vec<Violation>,
+}
+
+impl CompiledRule<'_> {
+    /// Calls `f` with each valid match in `x`, in a fixed order, until it breaks.
+    pub fn for_each_match(&self, x: &CSet, f: &mut dyn FnMut(&Match) -> ControlFlow<()>) -> ControlFlow<()> {
+        self.search(x, &mut None, f)
+    }
+
+    /// Returns up to `limit` valid matches.
+    pub fn matches(&self, x: &CSet, limit: usize) -> Vec<Match> {
+        let mut out = Vec::new();
+        if limit == 0 {
+            return out;
+        }
+        let _ = self.for_each_match(x, &mut |m| {
+            out.push(m.clone());
+            if out.len() >= limit {
+                ControlFlow::Break(())
+            } else {
+                ControlFlow::Continue(())
+            }
+        });
+        out
+    }
+
+    /// Returns the first valid match, if any.
+    pub fn first_match(&self, x: &CSet) -> Option<Match> {
+        self.matches(x, 1).into_iter().next()
+    }
+
+    /// Counts every candidate homomorphism and why each invalid one was rejected.
+    pub fn rejections(&self, x: &CSet) -> Rejections {
+        let mut r = Some(Rejections {
+            nac: vec![0; self.nacs.len()],
+            guard: vec![0; self.rule.guards.len()],
+            ..Default::default()
+        });
+        let _ = self.search(x, &mut r, &mut |_| ControlFlow::Continue(()));
+        r.unwrap_or_default()
+    }
+
+    /// The first part of `L` (in search order) with no consistent image, when `L` has no
+    /// homomorphism into `x` at all.
+    pub fn stuck_part(&self, x: &CSet) -> Option<(ObId, Part)> {
+        self.plan.first_stuck_part(x, &[])
+    }
+
+    fn search(
+        &self,
+        x: &CSet,
+        stats: &mut Option<Rejections>,
+        f: &mut dyn FnMut(&Match) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.plan.run(x, &[], None, &mut |a: &Assignment<'_>| {
+            if let Some(s) = stats.as_mut() {
+                s.candidates += 1;
+            }
+            match self.first_violation(x, a) {
+                None => f(&Match { morphism: a.to_morphism() }),
+                Some(v) => {
+                    if let Some(s) = stats.as_mut() {
+                        match &v {
+                            Violation::Identification { .. } => s.identification += 1,
+                            Violation::Dangling { .. } => s.dangling += 1,
+                            Violation::Nac { index } => s.nac[*index] += 1,
+                            Violation::Guard { index } => s.guard[*index] += 1,
+                        }
+                        if !s.examples.iter().any(|e| std::mem::discriminant(e) == std::mem::discriminant(&v)) {
+                            s.examples.push(v);
+                        }
+                    }
+                    ControlFlow::Continue(())
+                }
+            }
+        })
+    }
+
+    /// The first reason the candidate `a` is not a valid match, if any.
+    fn first_violation(&self, x: &CSet, a: &Assignment<'_>) -> Option<Violation> {
+        let rule = self.rule;
+        let mut found = None;
+        let _ = rule.check_gluing(x, &|o, p| a.get(o, p), &mut |v| {
+            found = Some(v);
+            ControlFlow::Break(())
+        });
+        if found.is_some() {
+            return found;
+        }
+        let var = |t: AttrTypeId, i: u32| a.var(t, i).cloned();
+        if let Some(index) = rule.guards.iter().position(|g| !g.holds(&var)) {
+            return Some(Violation::Guard { index });
+        }
+        for (index, nac) in self.nacs.iter().enumerate() {
+            if self.nac_holds(x, a, index, nac) {
+                return Some(Violation::Nac { index });
+            }
+        }
+        None
+    }
+
+    /// Whether the candidate extends monically to the NAC's pattern.
+    fn nac_holds(&self, x: &CSet, a: &Assignment<'_>, index: usize, nac: &NacPlan) -> bool {
+        let map = &self.rule.nacs[index].map;
+        // The image of each bound N part: the match's image of any L part sent there; L parts
+        // sent to one N part must agree, or the NAC cannot apply.
+        let mut values = Vec::with_capacity(nac.bound.len());
+        for &(o, y) in &nac.bound {
+            let mut img = UNDEF;
+            for xl in self.rule.lhs.parts(o).filter(|&xl| map.at(o, xl) == y) {
+                let v = a.get(o, xl);
+                if img != UNDEF && img != v {
+                    return false;
+                }
+                img = v;
+            }
+            values.push(img);
+        }
+        let mut vars = Vec::with_capacity(nac.bound_vars.len());
+        for &(t, j) in &nac.bound_vars {
+            let src = map.var_components[t.idx()].iter().position(|v| *v == Value::Var(j));
+            let v = src.and_then(|i| a.var(t, i as u32).cloned()).unwrap_or(Value::Var(u32::MAX));
+            vars.push(v);
+        }
+        nac.plan.run_with_vars(x, &values, &vars, None, &mut |_| ControlFlow::Break(())).is_break()
+    }
+}
