@@ -58,7 +58,7 @@ impl CSet {
             index: schema.homs().map(|_| Arc::new(Vec::new())).collect(),
             attrs: schema.attrs().map(|_| Arc::new(Vec::new())).collect(),
             n_vars: vec![0; n_types],
-            labels: vec![Arc::new(Vec::new()); n_obs],
+            labels: (0..n_obs).map(|_| Arc::new(Vec::new())).collect(),
             schema,
         }
     }
@@ -118,10 +118,7 @@ impl CSet {
     /// Finds the part with a given label.
     pub fn find_label(&self, name: &str) -> Option<(ObId, Part)> {
         self.schema.obs().find_map(|ob| {
-            self.labels[ob.idx()]
-                .iter()
-                .position(|l| l.as_deref() == Some(name))
-                .map(|i| (ob, i as Part))
+            self.labels[ob.idx()].iter().position(|l| l.as_deref() == Some(name)).map(|i| (ob, i as Part))
         })
     }
 

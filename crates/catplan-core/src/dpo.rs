@@ -55,10 +55,8 @@ pub(crate) fn apply(rule: &Rule, x: &CSet, m: &Match) -> Result<Rewritten, Rewri
     let mut h = x.clone();
     let mut tr = Tracker::default();
     // Follow the images of the glue K through the removals.
-    let k_slots: Vec<Vec<usize>> = s
-        .obs()
-        .map(|o| rule.glue.parts(o).map(|k| tr.track(o, m.at(o, rule.l.at(o, k)))).collect())
-        .collect();
+    let k_slots: Vec<Vec<usize>> =
+        s.obs().map(|o| rule.glue.parts(o).map(|k| tr.track(o, m.at(o, rule.l.at(o, k)))).collect()).collect();
     // The pushout complement: delete m(L \ l(K)), detaching first, then largest id first.
     let mut deleted = Vec::new();
     for o in s.obs() {
@@ -85,7 +83,8 @@ pub(crate) fn apply(rule: &Rule, x: &CSet, m: &Match) -> Result<Rewritten, Rewri
     for o in s.obs() {
         let mut row = Vec::new();
         for p in rule.rhs.parts(o) {
-            let pre: Vec<usize> = rule.glue.parts(o).filter(|&k| rule.r.at(o, k) == p).map(|k| k_slots[o.idx()][k as usize]).collect();
+            let pre: Vec<usize> =
+                rule.glue.parts(o).filter(|&k| rule.r.at(o, k) == p).map(|k| k_slots[o.idx()][k as usize]).collect();
             row.push(pre.first().copied());
             for &other in pre.iter().skip(1) {
                 let (into, from) = (tr.get(pre[0]), tr.get(other));
@@ -140,7 +139,11 @@ fn merge_attrs(h: &mut CSet, o: ObId, from: Part, into: Part) -> Result<(), Rewr
         let (vf, vi) = (h.attr(from, a).clone(), h.attr(into, a).clone());
         match (vf.is_var(), vi.is_var()) {
             (false, false) if vf != vi => {
-                return Err(RewriteError::AttrConflict { attr: schema.attr(a).name.clone(), a: vi.to_string(), b: vf.to_string() })
+                return Err(RewriteError::AttrConflict {
+                    attr: schema.attr(a).name.clone(),
+                    a: vi.to_string(),
+                    b: vf.to_string(),
+                })
             }
             (false, true) => h.set_attr(into, a, vf),
             _ => {}
@@ -175,9 +178,7 @@ fn fill_attributes(
             }
         }
     }
-    let added = |o: ObId, p: Part| {
-        !rule.glue.parts(o).any(|k| rule.r.at(o, k) == p)
-    };
+    let added = |o: ObId, p: Part| !rule.glue.parts(o).any(|k| rule.r.at(o, k) == p);
     for a in s.attrs() {
         let (o, t) = (s.attr(a).dom, s.attr_codom(a));
         for p in rule.rhs.parts(o) {
@@ -196,7 +197,11 @@ fn fill_attributes(
             };
             let updated = rule.updates.iter().any(|u| u.ob == o && u.part == p && u.attr == a);
             if !added(o, p) && !updated && !v.is_var() && *h.attr(id, a) != v {
-                return Err(RewriteError::AttrConflict { attr: s.attr(a).name.clone(), a: h.attr(id, a).to_string(), b: v.to_string() });
+                return Err(RewriteError::AttrConflict {
+                    attr: s.attr(a).name.clone(),
+                    a: h.attr(id, a).to_string(),
+                    b: v.to_string(),
+                });
             }
             if added(o, p) {
                 h.set_attr(id, a, v);

@@ -52,7 +52,8 @@ pub struct Elements {
 pub fn elements(x: &CSet) -> Elements {
     let s = x.schema();
     let objects = s.obs().flat_map(|o| x.parts(o).map(move |p| (o, p))).collect();
-    let arrows = s.homs().flat_map(|h| x.hom_column(h).iter().enumerate().map(move |(p, &y)| (h, p as Part, y))).collect();
+    let arrows =
+        s.homs().flat_map(|h| x.hom_column(h).iter().enumerate().map(move |(p, &y)| (h, p as Part, y))).collect();
     Elements { objects, arrows }
 }
 
@@ -65,10 +66,18 @@ pub fn triples(x: &CSet) -> Vec<Triple> {
         for p in x.parts(o) {
             out.push(Triple { subject: (o, p), predicate: Predicate::Type(o), object: Node::Type(o) });
             for &h in s.homs_out(o) {
-                out.push(Triple { subject: (o, p), predicate: Predicate::Hom(h), object: Node::Part(s.hom(h).codom, x.subpart(p, h)) });
+                out.push(Triple {
+                    subject: (o, p),
+                    predicate: Predicate::Hom(h),
+                    object: Node::Part(s.hom(h).codom, x.subpart(p, h)),
+                });
             }
             for &a in s.attrs_of(o) {
-                out.push(Triple { subject: (o, p), predicate: Predicate::Attr(a), object: Node::Value(x.attr(p, a).clone()) });
+                out.push(Triple {
+                    subject: (o, p),
+                    predicate: Predicate::Attr(a),
+                    object: Node::Value(x.attr(p, a).clone()),
+                });
             }
         }
     }

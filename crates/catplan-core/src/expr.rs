@@ -93,10 +93,16 @@ impl Expr {
             Expr::Unary(op, e) => {
                 let v = e.eval(var)?;
                 match (op, &v) {
-                    (UnOp::Neg, Value::Int(i)) => i.checked_neg().map(Value::Int).ok_or(EvalError::Arithmetic("overflow")),
+                    (UnOp::Neg, Value::Int(i)) => {
+                        i.checked_neg().map(Value::Int).ok_or(EvalError::Arithmetic("overflow"))
+                    }
                     (UnOp::Neg, Value::Float(f)) => Ok(Value::Float(-f)),
                     (UnOp::Not, Value::Bool(b)) => Ok(Value::Bool(!b)),
-                    _ => Err(EvalError::Type { op: if *op == UnOp::Neg { "-" } else { "not" }, a: v.to_string(), b: String::new() }),
+                    _ => Err(EvalError::Type {
+                        op: if *op == UnOp::Neg { "-" } else { "not" },
+                        a: v.to_string(),
+                        b: String::new(),
+                    }),
                 }
             }
             Expr::Binary(op, a, b) => binary(*op, a.eval(var)?, b.eval(var)?),

@@ -149,16 +149,11 @@ impl Assignment<'_> {
     pub fn to_morphism(&self) -> Morphism {
         let s = self.plan.pattern.schema();
         Morphism {
-            components: s
-                .obs()
-                .map(|o| self.plan.pattern.parts(o).map(|x| self.get(o, x)).collect())
-                .collect(),
+            components: s.obs().map(|o| self.plan.pattern.parts(o).map(|x| self.get(o, x)).collect()).collect(),
             var_components: s
                 .attrtypes()
                 .map(|t| {
-                    (0..self.plan.pattern.n_vars(t))
-                        .map(|i| self.var(t, i).cloned().unwrap_or(Value::Var(i)))
-                        .collect()
+                    (0..self.plan.pattern.n_vars(t)).map(|i| self.var(t, i).cloned().unwrap_or(Value::Var(i))).collect()
                 })
                 .collect(),
         }
@@ -529,11 +524,7 @@ fn backward_candidate(pattern: &CSet, placed: &[Vec<bool>], order: &[(ObId, Part
 /// How many of a part's morphisms and attributes connect it to placed parts or constants.
 fn constraint_count(pattern: &CSet, placed: &[Vec<bool>], ob: ObId, x: Part) -> usize {
     let s = pattern.schema();
-    let homs = s
-        .homs_out(ob)
-        .iter()
-        .filter(|&&h| placed[s.hom(h).codom.idx()][pattern.subpart(x, h) as usize])
-        .count();
+    let homs = s.homs_out(ob).iter().filter(|&&h| placed[s.hom(h).codom.idx()][pattern.subpart(x, h) as usize]).count();
     let attrs = s.attrs_of(ob).iter().filter(|&&a| !pattern.attr(x, a).is_var()).count();
     homs + attrs
 }

@@ -59,7 +59,8 @@ pub fn colours(x: &CSet, labels: bool) -> Colours {
                             }
                             for &hm in s.homs_in(o) {
                                 let d = s.hom(hm).dom;
-                                let mut inc: Vec<u64> = x.incident(p, hm).iter().map(|&z| col[d.idx()][z as usize]).collect();
+                                let mut inc: Vec<u64> =
+                                    x.incident(p, hm).iter().map(|&z| col[d.idx()][z as usize]).collect();
                                 inc.sort_unstable();
                                 inc.hash(h);
                             }
@@ -135,7 +136,8 @@ pub fn isomorphisms(a: &CSet, b: &CSet, labels: bool, limit: usize) -> Vec<Morph
             m
         })
         .collect();
-    let cands = |o: crate::schema::ObId, p: Part| by_colour[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
+    let cands =
+        |o: crate::schema::ObId, p: Part| by_colour[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
     let opts = HomOptions { labels, ..HomOptions::iso() };
     let plan = SearchPlan::compile(a, &opts, &[]);
     let _ = plan.run(b, &[], Some(&cands), &mut |m| {

@@ -31,6 +31,8 @@
 //! "Computational category-theoretic rewriting" (ICGT 2022); Catlab.jl and
 //! AlgebraicRewriting.jl.
 #![deny(missing_docs)]
+// Errors carry the names a user needs to see; they are built only on failure paths.
+#![allow(clippy::result_large_err)]
 
 pub mod colimit;
 pub mod cset;
@@ -52,11 +54,14 @@ pub use colimit::{coequalizer, colimit, coproduct, pushout, Colimit};
 pub use cset::{CSet, Part, PathValue, UNDEF};
 pub use error::{CSetError, ColimitError, MorphismError, SchemaError};
 pub use expr::{BinOp, Expr, UnOp};
-pub use hom::{count_homomorphisms, homomorphism, homomorphism_extending, homomorphisms, is_homomorphic, HomOptions, ObSet, SearchPlan};
+pub use hom::{
+    count_homomorphisms, homomorphism, homomorphism_extending, homomorphisms, is_homomorphic, HomOptions, ObSet,
+    SearchPlan,
+};
 pub use iso::{invariant_hash, is_isomorphic, isomorphism, isomorphisms};
 pub use limit::{equalizer, product, pullback, Limit};
 pub use morphism::Morphism;
-pub use present::{elaborate, representable, Elaborated, PresEquation, Presentation, PresentError, Rhs, Term};
+pub use present::{elaborate, representable, Elaborated, PresEquation, PresentError, Presentation, Rhs, Term};
 pub use rewrite::{CompiledRule, Match, Nac, RewriteError, Rewritten, Rule, RuleError, Update, Violation};
 pub use schema::{AttrId, AttrTypeId, HomId, ObId, Path, Schema, SchemaBuilder, ValueType};
 pub use value::Value;

@@ -58,7 +58,12 @@ impl Morphism {
                 return Err(bad(format!("has {} entries, the domain has {} parts", c.len(), dom.n_parts(ob))));
             }
             if let Some((x, &y)) = c.iter().enumerate().find(|(_, &y)| y >= codom.n_parts(ob)) {
-                return Err(bad(format!("sends #{} to #{}, the codomain has {} parts", x + 1, y + 1, codom.n_parts(ob))));
+                return Err(bad(format!(
+                    "sends #{} to #{}, the codomain has {} parts",
+                    x + 1,
+                    y + 1,
+                    codom.n_parts(ob)
+                )));
             }
         }
         for t in s.attrtypes() {
@@ -138,7 +143,8 @@ impl Morphism {
         };
         self.components.iter().all(|c| injective(c))
             && self.var_components.iter().all(|c| {
-                let vars: Option<Vec<Part>> = c.iter().map(|v| if let Value::Var(i) = v { Some(*i) } else { None }).collect();
+                let vars: Option<Vec<Part>> =
+                    c.iter().map(|v| if let Value::Var(i) = v { Some(*i) } else { None }).collect();
                 vars.is_some_and(|v| injective(&v))
             })
     }
@@ -154,7 +160,13 @@ impl Morphism {
         s.obs().all(|o| onto(&mut self.components[o.idx()].iter().copied(), codom.n_parts(o)))
             && s.attrtypes().all(|t| {
                 onto(
-                    &mut self.var_components[t.idx()].iter().filter_map(|v| if let Value::Var(i) = v { Some(*i) } else { None }),
+                    &mut self.var_components[t.idx()].iter().filter_map(|v| {
+                        if let Value::Var(i) = v {
+                            Some(*i)
+                        } else {
+                            None
+                        }
+                    }),
                     codom.n_vars(t),
                 )
             })

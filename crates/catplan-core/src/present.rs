@@ -314,7 +314,10 @@ fn check_types(schema: &Schema, p: &Presentation) -> Result<(), PresentError> {
             Rhs::Term(t) => {
                 let r = end(t, eq.tag)?;
                 if l != r {
-                    return Err(PresentError::IllTyped { tag: eq.tag, what: "the two sides have different types".into() });
+                    return Err(PresentError::IllTyped {
+                        tag: eq.tag,
+                        what: "the two sides have different types".into(),
+                    });
                 }
             }
             Rhs::Value(v) => match l {
@@ -403,13 +406,9 @@ impl AttrSolver {
     fn fix(&mut self, node: u32, v: Value, tag: usize, attr: &str) -> Result<(), PresentError> {
         let r = self.uf.find(node) as usize;
         match &self.fixed[r] {
-            Some((old, first)) if *old != v => Err(PresentError::AttrConflict {
-                attr: attr.into(),
-                a: old.clone(),
-                b: v,
-                first: *first,
-                second: tag,
-            }),
+            Some((old, first)) if *old != v => {
+                Err(PresentError::AttrConflict { attr: attr.into(), a: old.clone(), b: v, first: *first, second: tag })
+            }
             Some(_) => Ok(()),
             None => {
                 self.fixed[r] = Some((v, Some(tag)));

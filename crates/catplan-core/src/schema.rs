@@ -230,10 +230,7 @@ impl Schema {
     }
     /// Looks up an attribute type by name.
     pub fn attrtype_by_name(&self, name: &str) -> Option<AttrTypeId> {
-        self.attrtypes
-            .iter()
-            .position(|t| t.name == name)
-            .map(|i| AttrTypeId(i as u32))
+        self.attrtypes.iter().position(|t| t.name == name).map(|i| AttrTypeId(i as u32))
     }
     /// Looks up an attribute by name.
     pub fn attr_by_name(&self, name: &str) -> Option<AttrId> {
@@ -245,10 +242,7 @@ impl Schema {
     }
     /// The names of all morphisms and attributes (for "did you mean" hints).
     pub fn arrow_names(&self) -> impl Iterator<Item = &str> {
-        self.homs
-            .iter()
-            .map(|h| h.name.as_str())
-            .chain(self.attrs.iter().map(|a| a.name.as_str()))
+        self.homs.iter().map(|h| h.name.as_str()).chain(self.attrs.iter().map(|a| a.name.as_str()))
     }
     /// The attribute type of the values of an attribute.
     pub fn attr_codom(&self, a: AttrId) -> AttrTypeId {

@@ -32,7 +32,10 @@ fn deleting_a_vertex_with_an_edge_is_dangling() {
     let err = rule.rewrite(&x, &Match { morphism: gmap(&[0], &[]) }).unwrap_err();
     match err {
         RewriteError::Gluing { violations, descriptions } => {
-            assert_eq!(violations, vec![Violation::Dangling { hom: g.hom_by_name("src").unwrap(), part: 0, target: 0 }]);
+            assert_eq!(
+                violations,
+                vec![Violation::Dangling { hom: g.hom_by_name("src").unwrap(), part: 0, target: 0 }]
+            );
             assert!(descriptions[0].contains("dangling condition"), "{descriptions:?}");
             assert!(descriptions[0].contains("`src`"), "{descriptions:?}");
         }
@@ -57,7 +60,9 @@ fn identification_failure_on_nonmonic_match() {
     rule.monic = ObSet::None;
     let x = graph(&g, 1, &[]);
     let err = rule.rewrite(&x, &Match { morphism: gmap(&[0, 0], &[]) }).unwrap_err();
-    assert!(matches!(err, RewriteError::Gluing { ref violations, .. } if matches!(violations[0], Violation::Identification { .. })));
+    assert!(
+        matches!(err, RewriteError::Gluing { ref violations, .. } if matches!(violations[0], Violation::Identification { .. }))
+    );
     // Non-monic matches of two kept vertices onto one are fine.
     let kk = graph(&g, 2, &[]);
     let mut keep = Rule::new("keep two", kk.clone(), kk.clone(), kk, gmap(&[0, 1], &[]), gmap(&[0, 1], &[])).unwrap();
@@ -186,7 +191,8 @@ fn moving_the_loaf_moves_its_slices() {
         let vars = s.attrtypes().map(|t| (0..k.cset.n_vars(t)).map(Value::Var).collect()).collect();
         Morphism { components: comps, var_components: vars }
     };
-    let rule = Rule::new("move", l.cset.clone(), k.cset.clone(), r.cset.clone(), id_map(&k, &l), id_map(&k, &r)).unwrap();
+    let rule =
+        Rule::new("move", l.cset.clone(), k.cset.clone(), r.cset.clone(), id_map(&k, &l), id_map(&k, &r)).unwrap();
     let compiled = rule.compile();
     let ms = compiled.matches(&x, 100);
     // loaf=bread, r=the one InOn, from=counter (forced), to = bread/stool: monic leaves stool.

@@ -1,0 +1,35 @@
+//! Writing results: stdout, or a file written whole (temp file, then rename) so that an
+//! interrupted run never leaves half a file.
+
+use crate::failure::Failure;
+use std::io::Write;
+use std::path::Path;
+
+/// Reads a whole input file, or fails naming it.
+pub fn read(path: &str) -> Result<String, Failure> {
+    std::fs::read_to_string(path).map_err(|e| Failure::in_file(path, format!("cannot read: {e}")))
+}
+
+/// Writes `text` to `path` atomically, or to stdout when `path` is `None`.
+pub fn emit(path: Option<&str>, text: &str) -> Result<(), Failure> {
+    match path {
+        None => {
+            let mut out = std::io::stdout().lock();
+            // A closed pipe (`| head`) is not an error.
+            let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
+            Ok(())
+        }
+        Some(p) => write_atomic(Path::new(p), text).map_err(|e| Failure::in_file(p, format!("cannot write: {e}"))),
+    }
+}
+
+fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
+}
