@@ -49,10 +49,10 @@ impl Tracker {
 }
 
 /// Rewrites `x` at `m` (the gluing conditions must already hold).
-pub(crate) fn apply(rule: &Rule, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, RewriteError> {
     let schema = x.schema().clone();
     let s = &*schema;
-    let mut h = x.clone();
+    let mut h = x;
     let mut tr = Tracker::default();
     // Follow the images of the glue K through the removals.
     let k_slots: Vec<Vec<usize>> =
@@ -195,15 +195,9 @@ fn fill_attributes(
                 },
                 c => c.clone(),
             };
-            let updated = rule.updates.iter().any(|u| u.ob == o && u.part == p && u.attr == a);
-            if !added(o, p) && !updated && !v.is_var() && *h.attr(id, a) != v {
-                return Err(RewriteError::AttrConflict {
-                    attr: s.attr(a).name.clone(),
-                    a: h.attr(id, a).to_string(),
-                    b: v.to_string(),
-                });
-            }
-            if added(o, p) {
+            // As AlgebraicRewriting: where K leaves a kept attribute variable and R gives it a
+            // value, the value overwrites the matched one; R's variables from K keep theirs.
+            if added(o, p) || !v.is_var() {
                 h.set_attr(id, a, v);
             }
         }

@@ -398,13 +398,29 @@ impl Rule {
     /// [`RewriteError::Gluing`] listing every violation; attribute conflicts; failed
     /// computations of updated attributes.
     pub fn rewrite(&self, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+        self.check_match(x, m)?;
+        crate::dpo::apply(self, x.clone(), m)
+    }
+
+    /// Like [`Rule::rewrite`], consuming the state: columns not shared with another state are
+    /// changed in place, so a sequence of rewrites costs what the rules change.
+    ///
+    /// # Errors
+    /// As [`Rule::rewrite`] (the state is dropped on error).
+    pub fn rewrite_owned(&self, x: CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+        self.check_match(&x, m)?;
+        crate::dpo::apply(self, x, m)
+    }
+
+    /// Checks that `m` is a homomorphism `L -> x` satisfying the gluing conditions.
+    fn check_match(&self, x: &CSet, m: &Match) -> Result<(), RewriteError> {
         m.morphism.check(&self.lhs, x).map_err(RewriteError::BadMatch)?;
         let violations = self.gluing_violations(x, &|o, p| m.at(o, p));
         if !violations.is_empty() {
             let descriptions = violations.iter().map(|v| v.describe(x)).collect();
             return Err(RewriteError::Gluing { violations, descriptions });
         }
-        crate::dpo::apply(self, x, m)
+        Ok(())
     }
 }
 

@@ -1,0 +1,21 @@
+(define (problem blocks-4-4)
+  (:domain blocks)
+  (:objects b1 b2 b3 b4)
+  (:init
+    (handempty)
+    (ontable b4)
+    (ontable b3)
+    (on b1 b3)
+    (ontable b2)
+    (clear b1)
+    (clear b2)
+    (clear b4)
+  )
+  (:goal
+    (and
+      (on b3 b2)
+      (on b4 b3)
+      (on b1 b4)
+    )
+  )
+)

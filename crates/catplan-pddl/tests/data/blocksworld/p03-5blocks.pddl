@@ -1,0 +1,22 @@
+(define (problem blocks-4-5)
+  (:domain blocks)
+  (:objects b1 b2 b3 b4 b5)
+  (:init
+    (handempty)
+    (ontable b5)
+    (on b2 b5)
+    (on b4 b2)
+    (ontable b3)
+    (on b1 b3)
+    (clear b1)
+    (clear b4)
+  )
+  (:goal
+    (and
+      (on b1 b4)
+      (on b3 b1)
+      (on b5 b3)
+      (on b2 b5)
+    )
+  )
+)
