@@ -69,16 +69,34 @@ impl VarClasses {
 }
 
 /// Returns the colimit of a finite diagram: `objects`, and `arrows` as
-/// `(source index, target index, morphism)`.
+/// `(source index, target index, morphism)`. The apex numbers its parts (and variables) as
+/// Catlab does: walking first the objects that are not the source of any arrow, in list
+/// order, then the others, each class numbered by its first member.
 ///
 /// # Errors
 /// [`ColimitError::AttrConflict`] when gluing forces two different values together;
 /// [`ColimitError::BadDiagram`] when a morphism's sizes do not fit its ends.
 pub fn colimit(objects: &[&CSet], arrows: &[(usize, usize, &Morphism)]) -> Result<Colimit, ColimitError> {
-    let schema: Arc<Schema> = match objects.first() {
-        Some(x) => x.schema().clone(),
-        None => return Err(ColimitError::BadDiagram("a colimit needs a schema: give at least one object".into())),
-    };
+    match objects.first() {
+        Some(x) => colimit_in(&x.schema().clone(), objects, arrows),
+        None => Err(ColimitError::BadDiagram("a colimit needs a schema: give at least one object".into())),
+    }
+}
+
+/// Like [`colimit`], over a given schema, so the diagram may be empty (its colimit is the
+/// empty C-set, the initial object).
+///
+/// # Errors
+/// As [`colimit`]; also [`ColimitError::BadDiagram`] when an object is over another schema.
+pub fn colimit_in(
+    schema: &Arc<Schema>,
+    objects: &[&CSet],
+    arrows: &[(usize, usize, &Morphism)],
+) -> Result<Colimit, ColimitError> {
+    if objects.iter().any(|x| !Arc::ptr_eq(x.schema(), schema) && **x.schema() != **schema) {
+        return Err(ColimitError::BadDiagram("every object of the diagram must be over the same schema".into()));
+    }
+    let schema = schema.clone();
     let s = &*schema;
     for &(i, j, f) in arrows {
         if i >= objects.len() || j >= objects.len() {
@@ -96,6 +114,7 @@ pub fn colimit(objects: &[&CSet], arrows: &[(usize, usize, &Morphism)]) -> Resul
         }
         (off, n)
     };
+    let walk = walk_order(objects.len(), arrows);
     let mut apex = CSet::new(schema.clone());
     let mut class_ids: Vec<Vec<Part>> = Vec::new(); // per ob: disjoint-union element -> apex part
     let mut part_offsets = Vec::new();
@@ -109,12 +128,14 @@ pub fn colimit(objects: &[&CSet], arrows: &[(usize, usize, &Morphism)]) -> Resul
             }
         }
         let mut ids = vec![Part::MAX; n as usize];
-        for e in 0..n {
-            let r = uf.find(e) as usize;
-            if ids[r] == Part::MAX {
-                ids[r] = apex.add_part(ob);
+        for &i in &walk {
+            for e in off[i]..off[i] + objects[i].n_parts(ob) {
+                let r = uf.find(e) as usize;
+                if ids[r] == Part::MAX {
+                    ids[r] = apex.add_part(ob);
+                }
+                ids[e as usize] = ids[r];
             }
-            ids[e as usize] = ids[r];
         }
         class_ids.push(ids);
         part_offsets.push(off);
@@ -144,7 +165,7 @@ pub fn colimit(objects: &[&CSet], arrows: &[(usize, usize, &Morphism)]) -> Resul
             }
         }
     }
-    let var_maps = glue_attributes(objects, arrows, &class_ids, &part_offsets, &mut apex)?;
+    let var_maps = glue_attributes(objects, arrows, &walk, &class_ids, &part_offsets, &mut apex)?;
     let legs = objects
         .iter()
         .enumerate()
@@ -159,11 +180,19 @@ pub fn colimit(objects: &[&CSet], arrows: &[(usize, usize, &Morphism)]) -> Resul
     Ok(Colimit { apex, legs })
 }
 
+/// The order in which the apex numbers its classes (Catlab's): first the objects that are not
+/// the source of any arrow, in list order, then the others; each class by its first member.
+fn walk_order(n: usize, arrows: &[(usize, usize, &Morphism)]) -> Vec<usize> {
+    let is_source = |i: usize| arrows.iter().any(|&(a, _, _)| a == i);
+    (0..n).filter(|&i| !is_source(i)).chain((0..n).filter(|&i| is_source(i))).collect()
+}
+
 /// Identifies attribute variables along the arrows and across glued parts, fills the apex's
 /// attribute columns, and returns, per attribute type and object, what each variable became.
 fn glue_attributes(
     objects: &[&CSet],
     arrows: &[(usize, usize, &Morphism)],
+    walk: &[usize],
     class_ids: &[Vec<Part>],
     part_offsets: &[Vec<u32>],
     apex: &mut CSet,
@@ -229,11 +258,10 @@ fn glue_attributes(
             }
             Value::Var(new_var[r])
         };
-        let maps: Vec<Vec<Value>> = objects
-            .iter()
-            .enumerate()
-            .map(|(i, x)| (0..x.n_vars(t)).map(|k| resolve(&mut vc, apex, off[i] + k)).collect())
-            .collect();
+        let mut maps: Vec<Vec<Value>> = objects.iter().map(|x| Vec::with_capacity(x.n_vars(t) as usize)).collect();
+        for &i in walk {
+            maps[i] = (0..objects[i].n_vars(t)).map(|k| resolve(&mut vc, apex, off[i] + k)).collect();
+        }
         result.push(maps);
     }
     // Reset the fresh variables `add_part` made; the apex's variables are exactly the classes.

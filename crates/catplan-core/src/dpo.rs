@@ -4,7 +4,7 @@
 
 use crate::cset::{CSet, Part, UNDEF};
 use crate::rewrite::{Match, RewriteError, Rewritten, Rule};
-use crate::schema::{AttrTypeId, ObId};
+use crate::schema::{AttrId, AttrTypeId, ObId};
 use crate::value::Value;
 
 /// Parts whose ids we follow through pop-and-swap removals.
@@ -98,6 +98,7 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
         r_slots.push(row);
     }
     let mut added_slots = Vec::new();
+    let n_vars: Vec<u32> = s.attrtypes().map(|t| h.n_vars(t)).collect();
     for o in s.obs() {
         for p in rule.rhs.parts(o) {
             if r_slots[o.idx()][p as usize].is_none() {
@@ -107,6 +108,11 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
                 added_slots.push(slot);
             }
         }
+    }
+    // `add_part` gave the new parts' attributes fresh variables; `fill_attributes` sets every
+    // one of them, making only the variables the result needs.
+    for t in s.attrtypes() {
+        h.set_n_vars(t, n_vars[t.idx()]);
     }
     let r_img = |tr: &Tracker, o: ObId, p: Part| tr.get(r_slots[o.idx()][p as usize].expect("every R part placed"));
     for &slot in &added_slots {
@@ -179,6 +185,9 @@ fn fill_attributes(
         }
     }
     let added = |o: ObId, p: Part| !rule.glue.parts(o).any(|k| rule.r.at(o, k) == p);
+    // The value each part of H has been given by some part of R: two R parts glued by the
+    // match must agree, or the pushout does not exist.
+    let mut given: rustc_hash::FxHashMap<(AttrId, Part), Value> = rustc_hash::FxHashMap::default();
     for a in s.attrs() {
         let (o, t) = (s.attr(a).dom, s.attr_codom(a));
         for p in rule.rhs.parts(o) {
@@ -195,6 +204,15 @@ fn fill_attributes(
                 },
                 c => c.clone(),
             };
+            if !v.is_var() {
+                if let Some(prev) = given.insert((a, id), v.clone()).filter(|prev| *prev != v) {
+                    return Err(RewriteError::AttrConflict {
+                        attr: s.attr(a).name.clone(),
+                        a: prev.to_string(),
+                        b: v.to_string(),
+                    });
+                }
+            }
             // As AlgebraicRewriting: where K leaves a kept attribute variable and R gives it a
             // value, the value overwrites the matched one; R's variables from K keep theirs.
             if added(o, p) || !v.is_var() {

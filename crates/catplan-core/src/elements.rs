@@ -2,6 +2,7 @@
 //! and, for attributes, one edge to a value — the knowledge-graph (RDF) view of a state.
 
 use crate::cset::{CSet, Part};
+use crate::morphism::Morphism;
 use crate::schema::{AttrId, HomId, ObId};
 use crate::value::Value;
 
@@ -55,6 +56,46 @@ pub fn elements(x: &CSet) -> Elements {
     let arrows =
         s.homs().flat_map(|h| x.hom_column(h).iter().enumerate().map(move |(p, &y)| (h, p as Part, y))).collect();
     Elements { objects, arrows }
+}
+
+/// A homomorphism's map of categories of elements: where each element and each generating
+/// arrow of the domain goes, as indices into the codomain's [`Elements`] lists.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct ElementsMap {
+    /// Per element of the domain (in [`Elements::objects`] order), its image's index.
+    pub objects: Vec<usize>,
+    /// Per arrow of the domain (in [`Elements::arrows`] order), its image's index.
+    pub arrows: Vec<usize>,
+}
+
+/// Returns the map of categories of elements induced by a homomorphism `f : dom -> codom`
+/// (Catlab's `elements(f)`): part `x` goes to `f(x)`, the arrow `(h, x)` to `(h, f(x))`.
+pub fn elements_of_morphism(dom: &CSet, codom: &CSet, f: &Morphism) -> ElementsMap {
+    let s = dom.schema();
+    let mut ob_offset = Vec::new();
+    let mut n = 0;
+    for o in s.obs() {
+        ob_offset.push(n);
+        n += codom.n_parts(o) as usize;
+    }
+    let mut hom_offset = Vec::new();
+    let mut n = 0;
+    for h in s.homs() {
+        hom_offset.push(n);
+        n += codom.n_parts(s.hom(h).dom) as usize;
+    }
+    ElementsMap {
+        objects: s
+            .obs()
+            .flat_map(|o| dom.parts(o).map(move |x| (o, x)))
+            .map(|(o, x)| ob_offset[o.idx()] + f.at(o, x) as usize)
+            .collect(),
+        arrows: s
+            .homs()
+            .flat_map(|h| dom.parts(s.hom(h).dom).map(move |x| (h, x)))
+            .map(|(h, x)| hom_offset[h.idx()] + f.at(s.hom(h).dom, x) as usize)
+            .collect(),
+    }
 }
 
 /// Returns the triples of `x`: a type triple per part, a triple per morphism arrow and one per

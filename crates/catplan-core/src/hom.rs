@@ -47,6 +47,9 @@ pub struct HomOptions {
     /// Labelled pattern parts may only map to parts with the same label (in `iso` mode: labels
     /// must agree both ways).
     pub labels: bool,
+    /// Attribute types whose variables must map injectively to variables of the target
+    /// (Catlab's `monic=[:D]` naming an attribute type). `iso` implies it for every type.
+    pub monic_vars: Vec<AttrTypeId>,
 }
 
 impl HomOptions {
@@ -127,6 +130,15 @@ pub struct SearchPlan {
     n_slots: usize,
     /// Binding slots fixed by the caller at each run.
     bound_slots: Vec<usize>,
+    /// The attribute type of each binding slot.
+    slot_type: Vec<AttrTypeId>,
+    /// Per attribute type: whether its variables must go injectively to variables.
+    var_monic: Vec<bool>,
+    /// Slots that no attribute and no caller binds, of types whose variables must go
+    /// injectively to variables: enumerated over the target's unused variables at the end.
+    free_enumerated: Vec<usize>,
+    /// Pattern variables that nothing binds, of types where they could go anywhere.
+    free_vars: Vec<(AttrTypeId, u32)>,
 }
 
 /// A complete assignment found by the search: the image of every pattern part and variable.
@@ -244,8 +256,47 @@ impl SearchPlan {
             step_of[ob.idx()][part as usize] = k;
             steps.push(Step { ob, part, source, checks, attr_checks, distinct_from, label });
         }
-        let bound_slots = bound_vars.iter().map(|&(t, i)| var_offset[t.idx()] + i as usize).collect();
-        SearchPlan { pattern: pattern.clone(), opts: opts.clone(), steps, step_of, var_offset, n_slots, bound_slots }
+        let bound_slots: Vec<usize> = bound_vars.iter().map(|&(t, i)| var_offset[t.idx()] + i as usize).collect();
+        let slot_type: Vec<AttrTypeId> = s.attrtypes().flat_map(|t| (0..pattern.n_vars(t)).map(move |_| t)).collect();
+        let var_monic: Vec<bool> = s.attrtypes().map(|t| opts.iso || opts.monic_vars.contains(&t)).collect();
+        let mut bound_by_attr = vec![false; n_slots];
+        for st in &steps {
+            for c in &st.attr_checks {
+                if let AttrCheck::Var { slot, .. } = c {
+                    bound_by_attr[*slot] = true;
+                }
+            }
+        }
+        let (mut free_enumerated, mut free_vars) = (Vec::new(), Vec::new());
+        for slot in (0..n_slots).filter(|&k| !bound_by_attr[k] && !bound_slots.contains(&k)) {
+            let t = slot_type[slot];
+            if var_monic[t.idx()] {
+                free_enumerated.push(slot);
+            } else {
+                free_vars.push((t, (slot - var_offset[t.idx()]) as u32));
+            }
+        }
+        SearchPlan {
+            pattern: pattern.clone(),
+            opts: opts.clone(),
+            steps,
+            step_of,
+            var_offset,
+            n_slots,
+            bound_slots,
+            slot_type,
+            var_monic,
+            free_enumerated,
+            free_vars,
+        }
+    }
+
+    /// The pattern's attribute variables that no attribute of a part and no caller-fixed value
+    /// binds, on types where they need not go injectively to variables. Each could go to any
+    /// value, so when this is not empty the hom-set is infinite (Catlab refuses to enumerate
+    /// it); the search reports each such variable as mapping to itself.
+    pub fn free_variables(&self) -> &[(AttrTypeId, u32)] {
+        &self.free_vars
     }
 
     /// The pattern this plan searches maps out of.
@@ -310,6 +361,7 @@ impl SearchPlan {
             let epic_ok = !(self.opts.iso || self.opts.epic.contains(o)) || n >= m;
             monic_ok && epic_ok && !(self.opts.iso && n != m)
         }) && (!self.opts.iso || s.attrtypes().all(|t| self.pattern.n_vars(t) == target.n_vars(t)))
+            && s.attrtypes().all(|t| !self.var_monic[t.idx()] || self.pattern.n_vars(t) <= target.n_vars(t))
     }
 
     fn extend(
@@ -323,10 +375,7 @@ impl SearchPlan {
     ) -> ControlFlow<()> {
         st.deepest = st.deepest.max(k);
         if k == self.steps.len() {
-            if !self.final_checks(target, st) {
-                return ControlFlow::Continue(());
-            }
-            return found(&Assignment { plan: self, images: &st.images, bindings: &st.bindings });
+            return self.bind_free(0, target, st, found);
         }
         let step = &self.steps[k];
         let restrict = cands.and_then(|c| c(step.ob, step.part));
@@ -424,6 +473,11 @@ impl SearchPlan {
                         Some(b) if b != v => return false,
                         Some(_) => {}
                         None => {
+                            if self.var_monic[self.slot_type[*slot].idx()]
+                                && (!v.is_var() || self.var_taken(*slot, v, st))
+                            {
+                                return false;
+                            }
                             st.bindings[*slot] = Some(v.clone());
                             trail.push(*slot);
                         }
@@ -432,6 +486,43 @@ impl SearchPlan {
             }
         }
         true
+    }
+
+    /// Gives the `j`-th and later enumerated free variables each an unused variable of the
+    /// target, then runs the final checks and reports the assignment.
+    fn bind_free(
+        &self,
+        j: usize,
+        target: &CSet,
+        st: &mut State,
+        found: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let Some(&slot) = self.free_enumerated.get(j) else {
+            if !self.final_checks(target, st) {
+                return ControlFlow::Continue(());
+            }
+            return found(&Assignment { plan: self, images: &st.images, bindings: &st.bindings });
+        };
+        let t = self.slot_type[slot];
+        for v in 0..target.n_vars(t) {
+            let v = Value::Var(v);
+            if self.var_taken(slot, &v, st) {
+                continue;
+            }
+            st.bindings[slot] = Some(v);
+            let flow = self.bind_free(j + 1, target, st, found);
+            st.bindings[slot] = None;
+            flow?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Whether another variable of `slot`'s type is already bound to `v`.
+    fn var_taken(&self, slot: usize, v: &Value, st: &State) -> bool {
+        let t = self.slot_type[slot];
+        let start = self.var_offset[t.idx()];
+        let end = start + self.pattern.n_vars(t) as usize;
+        (start..end).any(|k| k != slot && st.bindings[k].as_ref() == Some(v))
     }
 
     /// Epic and iso conditions, checked once every part has an image.

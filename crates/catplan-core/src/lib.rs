@@ -50,7 +50,7 @@ pub mod schema;
 pub mod unionfind;
 pub mod value;
 
-pub use colimit::{coequalizer, colimit, coproduct, pushout, Colimit};
+pub use colimit::{coequalizer, colimit, colimit_in, coproduct, pushout, Colimit};
 pub use cset::{CSet, Part, PathValue, UNDEF};
 pub use error::{CSetError, ColimitError, MorphismError, SchemaError};
 pub use expr::{BinOp, Expr, UnOp};
@@ -59,7 +59,7 @@ pub use hom::{
     SearchPlan,
 };
 pub use iso::{invariant_hash, is_isomorphic, isomorphism, isomorphisms};
-pub use limit::{equalizer, product, pullback, Limit};
+pub use limit::{equalizer, limit, limit_in, product, pullback, terminal, Limit};
 pub use morphism::Morphism;
 pub use present::{elaborate, representable, Elaborated, PresEquation, PresentError, Presentation, Rhs, Term};
 pub use rewrite::{CompiledRule, Match, Nac, RewriteError, Rewritten, Rule, RuleError, Update, Violation};

@@ -1,11 +1,13 @@
-//! Limits of C-sets (product, pullback, equalizer), computed part by part: tuples of parts
-//! that agree where the diagram says they must, and on every attribute value.
+//! Limits of C-sets (product, pullback, equalizer, any finite diagram), computed part by part:
+//! tuples of parts that agree where the diagram says they must, and on every attribute value.
+//! Tuples are numbered with the first factor varying fastest, as Catlab numbers products.
 
 use crate::cset::{CSet, Part};
 use crate::error::ColimitError;
 use crate::morphism::Morphism;
-use crate::schema::ObId;
+use crate::schema::{ObId, Schema};
 use rustc_hash::FxHashMap;
+use std::sync::Arc;
 
 /// A limit: the apex C-set and its projections.
 #[derive(Clone, Debug)]
@@ -120,7 +122,8 @@ fn pairs_limit(a: &CSet, b: &CSet, ok: &dyn Fn(ObId, Part, Part) -> bool) -> Res
     let mut legs = [Vec::new(), Vec::new()];
     for ob in s.obs() {
         let mut keys: Vec<(Part, Part)> = alive[ob.idx()].keys().copied().collect();
-        keys.sort_unstable();
+        // The first factor varies fastest (Catlab's numbering of products).
+        keys.sort_unstable_by_key(|&(x, y)| (y, x));
         let mut m = FxHashMap::default();
         let (mut pa, mut pb) = (Vec::new(), Vec::new());
         for k in keys {
@@ -156,4 +159,155 @@ fn pairs_limit(a: &CSet, b: &CSet, ok: &dyn Fn(ObId, Part, Part) -> bool) -> Res
             Morphism { components: lb, var_components: no_vars },
         ],
     })
+}
+
+/// The terminal C-set on a schema (the limit of the empty diagram): one part per object type,
+/// every morphism a loop on it.
+///
+/// # Errors
+/// [`ColimitError::Unsupported`] when the schema has attributes (the terminal attributed
+/// C-set would need a value standing for every value).
+pub fn terminal(schema: &Arc<Schema>) -> Result<Limit, ColimitError> {
+    limit_in(schema, &[], &[])
+}
+
+/// Returns the limit of a finite diagram: `objects`, and `arrows` as
+/// `(source index, target index, morphism)`. Its parts are the tuples (one part of each
+/// object) that every arrow maps consistently, that agree on every attribute, and whose
+/// morphism images are again such tuples; the legs are the projections.
+///
+/// # Complexity
+/// Enumerates, per object type, the tuples of parts allowed by the arrows: up to the product
+/// of the objects' sizes.
+///
+/// # Errors
+/// [`ColimitError::BadDiagram`] for an empty diagram (use [`limit_in`]) or a map that is not a
+/// morphism; [`ColimitError::Unsupported`] with attribute variables.
+pub fn limit(objects: &[&CSet], arrows: &[(usize, usize, &Morphism)]) -> Result<Limit, ColimitError> {
+    match objects.first() {
+        Some(x) => limit_in(&x.schema().clone(), objects, arrows),
+        None => {
+            Err(ColimitError::BadDiagram("a limit needs a schema: give at least one object or use limit_in".into()))
+        }
+    }
+}
+
+/// Like [`limit`], over a given schema, so the diagram may be empty (its limit is
+/// [`terminal`]).
+///
+/// # Errors
+/// As [`limit`]; with no objects, [`ColimitError::Unsupported`] if the schema has attributes.
+pub fn limit_in(
+    schema: &Arc<Schema>,
+    objects: &[&CSet],
+    arrows: &[(usize, usize, &Morphism)],
+) -> Result<Limit, ColimitError> {
+    let s = &**schema;
+    if objects.iter().any(|x| !Arc::ptr_eq(x.schema(), schema) && **x.schema() != *s) {
+        return Err(ColimitError::BadDiagram("every object of the diagram must be over the same schema".into()));
+    }
+    for &(i, j, f) in arrows {
+        if i >= objects.len() || j >= objects.len() {
+            return Err(ColimitError::BadDiagram(format!("arrow {i} -> {j} names a missing object")));
+        }
+        f.check(objects[i], objects[j]).map_err(|e| ColimitError::BadDiagram(format!("arrow {i} -> {j}: {e}")))?;
+    }
+    if s.attrtypes().any(|t| objects.iter().any(|x| x.n_vars(t) > 0)) {
+        return Err(ColimitError::Unsupported("limits of C-sets with attribute variables".into()));
+    }
+    if objects.is_empty() && s.attrs().len() > 0 {
+        return Err(ColimitError::Unsupported("the terminal C-set of a schema with attributes".into()));
+    }
+    let n = objects.len();
+    // Per object type, the tuples allowed by the arrows and the attributes, in order (the last
+    // factor outermost, so the first varies fastest).
+    let mut tuples: Vec<Vec<Vec<Part>>> = Vec::new();
+    for ob in s.obs() {
+        let mut out = Vec::new();
+        let mut t = vec![0 as Part; n];
+        tuples_of(objects, arrows, ob, n, &mut t, &mut out);
+        tuples.push(out);
+    }
+    // Drop tuples whose morphism images were dropped, until none is.
+    let mut index: Vec<FxHashMap<Vec<Part>, usize>> =
+        tuples.iter().map(|ts| ts.iter().enumerate().map(|(k, t)| (t.clone(), k)).collect()).collect();
+    loop {
+        let mut changed = false;
+        for h in s.homs() {
+            let (d, c) = (s.hom(h).dom, s.hom(h).codom);
+            let before = tuples[d.idx()].len();
+            let image =
+                |t: &Vec<Part>| -> Vec<Part> { t.iter().enumerate().map(|(i, &p)| objects[i].subpart(p, h)).collect() };
+            let keep: Vec<Vec<Part>> =
+                tuples[d.idx()].iter().filter(|t| index[c.idx()].contains_key(&image(t))).cloned().collect();
+            if keep.len() != before {
+                changed = true;
+                index[d.idx()] = keep.iter().enumerate().map(|(k, t)| (t.clone(), k)).collect();
+                tuples[d.idx()] = keep;
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
+    let mut apex = CSet::new(schema.clone());
+    for ob in s.obs() {
+        apex.add_parts(ob, tuples[ob.idx()].len() as u32);
+    }
+    for h in s.homs() {
+        let (d, c) = (s.hom(h).dom, s.hom(h).codom);
+        for (k, t) in tuples[d.idx()].iter().enumerate() {
+            let img: Vec<Part> = t.iter().enumerate().map(|(i, &p)| objects[i].subpart(p, h)).collect();
+            apex.set_subpart(k as Part, h, index[c.idx()][&img] as Part);
+        }
+    }
+    for a in s.attrs() {
+        let d = s.attr(a).dom;
+        for (k, t) in tuples[d.idx()].iter().enumerate() {
+            apex.set_attr(k as Part, a, objects[0].attr(t[0], a).clone());
+        }
+    }
+    for t in s.attrtypes() {
+        apex.set_n_vars(t, 0);
+    }
+    let legs = (0..n)
+        .map(|i| Morphism {
+            components: s.obs().map(|ob| tuples[ob.idx()].iter().map(|t| t[i]).collect()).collect(),
+            var_components: s.attrtypes().map(|_| Vec::new()).collect(),
+        })
+        .collect();
+    Ok(Limit { apex, legs })
+}
+
+/// Fills `t[..k]` (factors `k-1` down to 0) every way the arrows between assigned factors and
+/// the attributes allow, pushing each complete tuple to `out`.
+fn tuples_of(
+    objects: &[&CSet],
+    arrows: &[(usize, usize, &Morphism)],
+    ob: ObId,
+    k: usize,
+    t: &mut Vec<Part>,
+    out: &mut Vec<Vec<Part>>,
+) {
+    if k == 0 {
+        out.push(t.clone());
+        return;
+    }
+    let i = k - 1;
+    let s = objects[i].schema();
+    'parts: for p in objects[i].parts(ob) {
+        t[i] = p;
+        for &(a, b, f) in arrows {
+            // Both ends assigned once the lower of them is.
+            if (a == i && b >= i || b == i && a > i) && f.at(ob, t[a]) != t[b] {
+                continue 'parts;
+            }
+        }
+        if i + 1 < objects.len()
+            && s.attrs_of(ob).iter().any(|&at| objects[i].attr(p, at) != objects[i + 1].attr(t[i + 1], at))
+        {
+            continue;
+        }
+        tuples_of(objects, arrows, ob, i, t, out);
+    }
 }

@@ -110,6 +110,15 @@ pub enum PresentError {
     Infinite(#[from] SchemaError),
 }
 
+/// How the chase created an element: as a generator, or as the image of an earlier element.
+#[derive(Clone, Copy, Debug)]
+enum Witness {
+    /// The generator with this index.
+    Gen(usize),
+    /// The image under `hom` of element `parent` of `ob`.
+    Step { ob: ObId, parent: u32, hom: HomId },
+}
+
 /// The elements built by the chase, before numbering.
 struct Chase<'a> {
     schema: &'a Schema,
@@ -118,8 +127,16 @@ struct Chase<'a> {
     /// Per object type, per element: image under each outgoing morphism (indexed like
     /// `schema.homs_out(ob)`), or UNDEF.
     out: Vec<Vec<Vec<u32>>>,
-    /// Per object type, per element: the term that created it.
-    witness: Vec<Vec<(usize, Vec<HomId>)>>,
+    /// Per object type, per element: the term that created it, as a generator or a step from
+    /// an earlier element (paths are rebuilt on demand; storing them whole is quadratic).
+    witness: Vec<Vec<Witness>>,
+    /// Per object type: elements below this index have been given every image already (a
+    /// class never loses an image, so they never need expanding again).
+    expanded: Vec<usize>,
+    /// Per schema equation: elements below `.0` have been looked at; `.1` lists those among
+    /// them where a side was not yet defined. Where both sides were defined and merged, the
+    /// equation stays satisfied (classes only grow), so it is not applied there again.
+    eq_progress: Vec<(usize, Vec<u32>)>,
 }
 
 impl<'a> Chase<'a> {
@@ -130,6 +147,8 @@ impl<'a> Chase<'a> {
             uf: (0..n).map(|_| UnionFind::new(0)).collect(),
             out: vec![Vec::new(); n],
             witness: vec![Vec::new(); n],
+            expanded: vec![0; n],
+            eq_progress: vec![(0, Vec::new()); schema.equations().len()],
         }
     }
 
@@ -137,7 +156,7 @@ impl<'a> Chase<'a> {
         self.out.iter().map(Vec::len).sum()
     }
 
-    fn add(&mut self, ob: ObId, witness: (usize, Vec<HomId>)) -> u32 {
+    fn add(&mut self, ob: ObId, witness: Witness) -> u32 {
         self.uf[ob.idx()].push();
         self.out[ob.idx()].push(vec![UNDEF; self.schema.homs_out(ob).len()]);
         self.witness[ob.idx()].push(witness);
@@ -146,6 +165,24 @@ impl<'a> Chase<'a> {
 
     fn slot(&self, ob: ObId, h: HomId) -> usize {
         self.schema.homs_out(ob).iter().position(|&g| g == h).expect("hom leaves ob")
+    }
+
+    /// The term that created element `e` of `ob`: its generator and the path from it.
+    fn witness_path(&self, ob: ObId, e: u32) -> (usize, Vec<HomId>) {
+        let mut path = Vec::new();
+        let mut at = self.witness[ob.idx()][e as usize];
+        loop {
+            match at {
+                Witness::Gen(g) => {
+                    path.reverse();
+                    return (g, path);
+                }
+                Witness::Step { ob, parent, hom } => {
+                    path.push(hom);
+                    at = self.witness[ob.idx()][parent as usize];
+                }
+            }
+        }
     }
 
     /// Follows `h` from the class of `e`, if defined.
@@ -197,15 +234,16 @@ impl<'a> Chase<'a> {
         let mut created = false;
         for ob in self.schema.obs() {
             let n = self.out[ob.idx()].len() as u32;
-            for e in 0..n {
+            let from = self.expanded[ob.idx()] as u32;
+            self.expanded[ob.idx()] = n as usize;
+            for e in from..n {
                 if self.uf[ob.idx()].find(e) != e {
                     continue;
                 }
                 for (k, &h) in self.schema.homs_out(ob).iter().enumerate() {
                     if self.out[ob.idx()][e as usize][k] == UNDEF {
-                        let (g, mut path) = self.witness[ob.idx()][e as usize].clone();
-                        path.push(h);
-                        let t = self.add(self.schema.hom(h).codom, (g, path));
+                        let w = Witness::Step { ob, parent: e, hom: h };
+                        let t = self.add(self.schema.hom(h).codom, w);
                         self.out[ob.idx()][e as usize][k] = t;
                         created = true;
                     }
@@ -218,18 +256,25 @@ impl<'a> Chase<'a> {
     /// Applies the schema's morphism equations to every element; returns whether any merged.
     fn apply_schema_equations(&mut self) -> bool {
         let mut changed = false;
-        for eq in self.schema.equations() {
+        let schema = self.schema;
+        for (i, eq) in schema.equations().iter().enumerate() {
             if eq.lhs.attr.is_some() {
                 continue;
             }
             let ob = eq.lhs.start;
-            for e in 0..self.out[ob.idx()].len() as u32 {
+            let (scanned, retry) = std::mem::take(&mut self.eq_progress[i]);
+            let n = self.out[ob.idx()].len();
+            let mut still = Vec::new();
+            for e in retry.into_iter().chain(scanned as u32..n as u32) {
                 let l = self.follow(ob, e, &eq.lhs.homs);
                 let r = self.follow(ob, e, &eq.rhs.homs);
                 if let (Some((o, a)), Some((_, b))) = (l, r) {
                     changed |= self.merge(o, a, b);
+                } else {
+                    still.push(e);
                 }
             }
+            self.eq_progress[i] = (n, still);
         }
         changed
     }
@@ -248,7 +293,7 @@ fn element_limit(p: &Presentation) -> usize {
 pub fn elaborate(schema: &Arc<Schema>, p: &Presentation) -> Result<Elaborated, PresentError> {
     check_types(schema, p)?;
     let mut ch = Chase::new(schema);
-    let gens: Vec<u32> = p.generators.iter().enumerate().map(|(i, &(_, ob))| ch.add(ob, (i, Vec::new()))).collect();
+    let gens: Vec<u32> = p.generators.iter().enumerate().map(|(i, &(_, ob))| ch.add(ob, Witness::Gen(i))).collect();
     let limit = element_limit(p);
     loop {
         let mut changed = true;
@@ -361,7 +406,7 @@ fn build(schema: &Arc<Schema>, p: &Presentation, ch: &mut Chase<'_>, gens: &[u32
             let r = ch.uf[ob.idx()].find(e);
             if id[r as usize] == UNDEF {
                 id[r as usize] = cset.add_part(ob);
-                w.push(ch.witness[ob.idx()][r as usize].clone());
+                w.push(ch.witness_path(ob, r));
             }
             id[e as usize] = id[r as usize];
         }

@@ -22,13 +22,16 @@ use std::ops::ControlFlow;
 use thiserror::Error;
 
 /// A negative application condition: a pattern `N` extending `L` along `map : L -> N`; a
-/// match is rejected when it extends to `N` monically.
+/// match is rejected when it extends to `N` by a map that is injective on the object types
+/// in `monic` (all of them for [`Rule::add_nac`]; none by default in AlgebraicRewriting).
 #[derive(Clone, Debug)]
 pub struct Nac {
     /// The forbidden pattern.
     pub n: CSet,
     /// How the rule's left-hand side sits inside it.
     pub map: Morphism,
+    /// Object types on which the extension `N -> X` must be injective.
+    pub monic: ObSet,
 }
 
 /// An attribute of an effect part computed from the match: `set x.attr = expr`.
@@ -102,7 +105,8 @@ pub enum RuleError {
     },
 }
 
-/// A reason a match cannot be used: a violated gluing condition, a NAC or a guard.
+/// A reason a match cannot be used: a violated gluing condition, a pushout that would glue two
+/// different attribute values, a NAC or a guard.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Violation {
     /// Two parts of `L`, at least one deleted, land on one part of the state.
@@ -122,6 +126,16 @@ pub enum Violation {
         part: Part,
         /// The deleted part of the state it points at.
         target: Part,
+    },
+    /// The match glues two parts of `R` that give an attribute different values, so the
+    /// pushout does not exist.
+    AttrConflict {
+        /// Their object type.
+        ob: ObId,
+        /// The two parts of `R`.
+        parts: (Part, Part),
+        /// The attribute.
+        attr: AttrId,
     },
     /// The match extends to a forbidden pattern.
     Nac {
@@ -159,6 +173,13 @@ impl Violation {
                     target + 1
                 )
             }
+            Violation::AttrConflict { ob, parts, attr } => format!(
+                "the match glues {} #{} and #{} of the effect, which give `{}` different values",
+                s.ob_name(*ob),
+                parts.0 + 1,
+                parts.1 + 1,
+                s.attr(*attr).name
+            ),
             Violation::Nac { index } => format!("negative application condition {} holds", index + 1),
             Violation::Guard { index } => format!("guard {} does not hold", index + 1),
         }
@@ -298,8 +319,18 @@ impl Rule {
     /// # Errors
     /// [`RuleError::BadNac`] if `map` is not a homomorphism `L -> N`.
     pub fn add_nac(&mut self, n: CSet, map: Morphism) -> Result<(), RuleError> {
+        self.add_nac_with_monic(n, map, ObSet::All)
+    }
+
+    /// Adds a negative application condition whose extension `N -> X` need only be injective
+    /// on the object types in `monic` (AlgebraicRewriting's `NAC(f; monic)`; with
+    /// [`ObSet::None`] the match is rejected when it extends to `N` by any homomorphism).
+    ///
+    /// # Errors
+    /// [`RuleError::BadNac`] if `map` is not a homomorphism `L -> N`.
+    pub fn add_nac_with_monic(&mut self, n: CSet, map: Morphism, monic: ObSet) -> Result<(), RuleError> {
         map.check(&self.lhs, &n).map_err(|err| RuleError::BadNac { index: self.nacs.len(), err })?;
-        self.nacs.push(Nac { n, map });
+        self.nacs.push(Nac { n, map, monic });
         Ok(())
     }
 
@@ -340,11 +371,16 @@ impl Rule {
                         }
                     }
                 }
-                let plan = SearchPlan::compile_with_vars(&nac.n, &HomOptions::monic(), &bound, &bound_vars);
+                let opts = HomOptions { monic: nac.monic.clone(), ..Default::default() };
+                let plan = SearchPlan::compile_with_vars(&nac.n, &opts, &bound, &bound_vars);
                 NacPlan { plan, bound, bound_vars }
             })
             .collect();
-        CompiledRule { rule: self, plan, nacs }
+        // A match injective on an object type cannot glue two of its K parts.
+        let s = self.lhs.schema();
+        let may_glue = |o: ObId| !self.monic.contains(o) || self.shared.iter().any(|sh| sh.0 == o);
+        let may_conflict = s.obs().any(|o| !s.attrs_of(o).is_empty() && may_glue(o));
+        CompiledRule { rule: self, plan, nacs, may_conflict }
     }
 
     /// All gluing-condition violations of a match (none means the rewrite exists).
@@ -392,6 +428,52 @@ impl Rule {
         ControlFlow::Continue(())
     }
 
+    /// The first pair of `R` parts that the match glues (two parts of `K` with one image in
+    /// the state) although they give an attribute different values: the pushout does not
+    /// exist. `var` gives the value the match binds to each variable of `L`.
+    pub fn attr_conflict(
+        &self,
+        m: &dyn Fn(ObId, Part) -> Part,
+        var: &dyn Fn(AttrTypeId, u32) -> Option<Value>,
+    ) -> Option<Violation> {
+        let s = self.lhs.schema();
+        for o in s.obs().filter(|&o| !s.attrs_of(o).is_empty()) {
+            let n = self.glue.n_parts(o);
+            for k1 in 0..n {
+                for k2 in k1 + 1..n {
+                    let (p, q) = (self.r.at(o, k1), self.r.at(o, k2));
+                    if p == q || m(o, self.l.at(o, k1)) != m(o, self.l.at(o, k2)) {
+                        continue;
+                    }
+                    for &a in s.attrs_of(o) {
+                        let (u, w) = (self.rhs_value(p, a, var), self.rhs_value(q, a, var));
+                        if matches!((&u, &w), (Some(u), Some(w)) if u != w) {
+                            return Some(Violation::AttrConflict { ob: o, parts: (p, q), attr: a });
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+
+    /// The concrete value that part `p` of `R` gives attribute `a` at a match, if any: a
+    /// constant of `R`, or the value bound to the `L` variable behind an `R` variable.
+    fn rhs_value(&self, p: Part, a: AttrId, var: &dyn Fn(AttrTypeId, u32) -> Option<Value>) -> Option<Value> {
+        let t = self.lhs.schema().attr_codom(a);
+        let v = match self.rhs.attr(p, a) {
+            Value::Var(j) => {
+                let k = self.r.var_components[t.idx()].iter().position(|v| *v == Value::Var(*j))?;
+                match &self.l.var_components[t.idx()][k] {
+                    Value::Var(i) => var(t, *i)?,
+                    c => c.clone(),
+                }
+            }
+            c => c.clone(),
+        };
+        (!v.is_var()).then_some(v)
+    }
+
     /// Carries out the rewrite at a match that satisfies the gluing conditions.
     ///
     /// # Errors
@@ -432,14 +514,16 @@ struct NacPlan {
     bound_vars: Vec<(AttrTypeId, u32)>,
 }
 
-/// A rule with its searches compiled: finds valid matches (gluing conditions, guards and NACs
-/// checked inside the search) in any number of states.
+/// A rule with its searches compiled: finds valid matches (gluing conditions, attribute
+/// conflicts, guards and NACs checked inside the search) in any number of states.
 #[derive(Clone, Debug)]
 pub struct CompiledRule<'a> {
     /// The rule.
     pub rule: &'a Rule,
     plan: SearchPlan,
     nacs: Vec<NacPlan>,
+    /// Whether a match may glue two parts of `K` that carry attributes.
+    may_conflict: bool,
 }
 
 /// Counts of candidate matches rejected, by reason (for "why is there no match?").
@@ -451,6 +535,8 @@ pub struct Rejections {
     pub identification: u64,
     /// Rejected by the dangling condition.
     pub dangling: u64,
+    /// Rejected because the pushout would need two different attribute values to agree.
+    pub attr_conflict: u64,
     /// Rejected by each NAC.
     pub nac: Vec<u64>,
     /// Rejected by each guard.
@@ -521,6 +607,7 @@ impl CompiledRule<'_> {
                         match &v {
                             Violation::Identification { .. } => s.identification += 1,
                             Violation::Dangling { .. } => s.dangling += 1,
+                            Violation::AttrConflict { .. } => s.attr_conflict += 1,
                             Violation::Nac { index } => s.nac[*index] += 1,
                             Violation::Guard { index } => s.guard[*index] += 1,
                         }
@@ -546,6 +633,9 @@ impl CompiledRule<'_> {
             return found;
         }
         let var = |t: AttrTypeId, i: u32| a.var(t, i).cloned();
+        if let Some(v) = self.may_conflict.then(|| rule.attr_conflict(&|o, p| a.get(o, p), &var)).flatten() {
+            return Some(v);
+        }
         if let Some(index) = rule.guards.iter().position(|g| !g.holds(&var)) {
             return Some(Violation::Guard { index });
         }

@@ -3,7 +3,7 @@
 //! `{"_var": n}`), its schema format (`Ob`, `Hom`, `AttrType`, `Attr`, `equations`),
 //! morphisms as 1-based component arrays, and AlgebraicRewriting-style rules.
 
-use catplan_core::{CSet, Morphism, Path, Rule, Schema, SchemaBuilder, Value, ValueType, UNDEF};
+use catplan_core::{CSet, Morphism, ObSet, Path, Rule, Schema, SchemaBuilder, Value, ValueType, UNDEF};
 use serde_json::{json, Map, Value as Json};
 use std::sync::Arc;
 use thiserror::Error;
@@ -382,7 +382,10 @@ pub fn morphism_to_json(dom: &CSet, m: &Morphism) -> Json {
 
 /// Reads a DPO rule `{"L": acset, "K": acset, "R": acset, "l": morphism K->L, "r":
 /// morphism K->R}` (AlgebraicRewriting's names). `l` and `r` may also be written as
-/// `{"components": {...}}`. Optional `"nacs": [{"N": acset, "map": morphism L->N}]`.
+/// `{"components": {...}}`. Optional `"nacs": [{"N": acset, "map": morphism L->N}]`; as in
+/// AlgebraicRewriting, a NAC forbids the match when it extends to `N` by any homomorphism,
+/// unless the NAC says `"monic": true` (or lists the object types on which the extension
+/// must be injective).
 ///
 /// # Errors
 /// Malformed parts (with their path) or a span that is not a rule (l not monic, a leg not
@@ -408,10 +411,31 @@ pub fn rule_from_json(schema: &Arc<Schema>, name: &str, text: &str) -> Result<Ru
                 &unwrap(nac.get("map").ok_or_else(|| err(&p, "missing `map`"))?),
                 &format!("{p}.map"),
             )?;
-            rule.add_nac(n, map).map_err(|e| err(&p, e.to_string()))?;
+            let monic = nac_monic(schema, nac.get("monic"), &format!("{p}.monic"))?;
+            rule.add_nac_with_monic(n, map, monic).map_err(|e| err(&p, e.to_string()))?;
         }
     }
     Ok(rule)
+}
+
+/// A NAC's optional `monic`: absent or `false` (AlgebraicRewriting's default), `true`, or a
+/// list of object names.
+fn nac_monic(schema: &Schema, v: Option<&Json>, path: &str) -> Result<ObSet, JsonError> {
+    match v {
+        None | Some(Json::Bool(false)) => Ok(ObSet::None),
+        Some(Json::Bool(true)) => Ok(ObSet::All),
+        Some(Json::Array(names)) => names
+            .iter()
+            .enumerate()
+            .map(|(i, n)| {
+                let p = format!("{path}[{i}]");
+                let n = string(n, &p)?;
+                schema.ob_by_name(n).ok_or_else(|| err(&p, format!("unknown object `{n}`")))
+            })
+            .collect::<Result<_, _>>()
+            .map(ObSet::Some),
+        Some(other) => Err(err(path, format!("expected a boolean or a list of object names, found {}", kind(other)))),
+    }
 }
 
 #[cfg(test)]

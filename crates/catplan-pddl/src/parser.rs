@@ -775,7 +775,9 @@ impl<'s> Parser<'s> {
     /// Parses a function application `(f t1 ...)` or a bare `f`.
     fn function_term(&self, item: &SExpr<'_>, parent: &List<'_>, terms: Terms) -> Parsed<FunctionTerm> {
         match item {
-            SExpr::Token(t) if t.kind == TokenKind::Name => {
+            // A reserved word (`not`, `and`, ...) cannot name a function: written back as
+            // `(not)` it would read as a connective.
+            SExpr::Token(t) if t.kind == TokenKind::Name && !CONNECTIVES.contains(&lower(t).as_str()) => {
                 Ok(FunctionTerm { name: name_of(t), args: Vec::new(), span: t.span })
             }
             SExpr::List(list) => {
