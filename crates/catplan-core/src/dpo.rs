@@ -125,9 +125,15 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
         }
     }
     fill_attributes(rule, m, &mut h, &tr, &r_slots)?;
-    merge_duplicates(&mut h, &mut tr, &added_slots);
+    let merged_away = merge_duplicates(&mut h, &mut tr, &added_slots);
     let rhs_images = s.obs().map(|o| rule.rhs.parts(o).map(|p| r_img(&tr, o, p)).collect()).collect();
-    let added = added_slots.iter().map(|&sl| tr.slots[sl]).filter(|&(_, id)| id != UNDEF).collect();
+    // A part merged into an existing duplicate was not created.
+    let added = added_slots
+        .iter()
+        .filter(|sl| !merged_away.contains(sl))
+        .map(|&sl| tr.slots[sl])
+        .filter(|&(_, id)| id != UNDEF)
+        .collect();
     Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves })
 }
 
@@ -229,9 +235,11 @@ fn fill_attributes(
 }
 
 /// Set semantics for relations declared `unique`: an added part that duplicates an existing
-/// one is identified with it (adding a present fact changes nothing).
-fn merge_duplicates(h: &mut CSet, tr: &mut Tracker, added_slots: &[usize]) {
+/// one is identified with it (adding a present fact changes nothing). Returns the slots of the
+/// added parts so merged away.
+fn merge_duplicates(h: &mut CSet, tr: &mut Tracker, added_slots: &[usize]) -> Vec<usize> {
     let schema = h.schema().clone();
+    let mut merged_away = Vec::new();
     for u in schema.uniques() {
         for &slot in added_slots {
             let (o, id) = tr.slots[slot];
@@ -240,7 +248,9 @@ fn merge_duplicates(h: &mut CSet, tr: &mut Tracker, added_slots: &[usize]) {
             }
             if let Some(existing) = h.duplicate_of(o, id, &u.homs) {
                 tr.merge(h, o, id, existing);
+                merged_away.push(slot);
             }
         }
     }
+    merged_away
 }

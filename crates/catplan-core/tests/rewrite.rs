@@ -216,3 +216,38 @@ fn moving_the_loaf_moves_its_slices() {
     assert_eq!(h.n_parts(loaf), 1);
     assert_eq!(h.label(ob("BreadSlice"), 0), Some("s0"));
 }
+
+#[test]
+fn adding_a_present_unique_fact_creates_nothing() {
+    // Set semantics (`unique InOn(above, below)`): adding an InOn that is already there merges
+    // it into the existing one, so the rewrite reports nothing added.
+    let s = kitchen();
+    let (thing, inon) = (s.ob_by_name("Thing").unwrap(), s.ob_by_name("InOn").unwrap());
+    let (above, below) = (s.hom_by_name("above").unwrap(), s.hom_by_name("below").unwrap());
+    let mut x = CSet::new(s.clone());
+    x.add_parts(thing, 2);
+    let r0 = x.add_part(inon);
+    x.set_subpart(r0, above, 0);
+    x.set_subpart(r0, below, 1);
+    let mut k = CSet::new(s.clone());
+    k.add_parts(thing, 2);
+    let mut rhs = k.clone();
+    let r1 = rhs.add_part(inon);
+    rhs.set_subpart(r1, above, 0);
+    rhs.set_subpart(r1, below, 1);
+    let id = |c: &CSet| Morphism::identity(c);
+    let l_to_r = Morphism {
+        components: vec![vec![0, 1], vec![], vec![], vec![], vec![], vec![]],
+        var_components: id(&k).var_components,
+    };
+    let rule = Rule::new("put", k.clone(), k.clone(), rhs, id(&k), l_to_r).unwrap();
+    let m = Match {
+        morphism: Morphism {
+            components: vec![vec![0, 1], vec![], vec![], vec![], vec![], vec![]],
+            var_components: vec![vec![Value::Var(0), Value::Var(1)]],
+        },
+    };
+    let out = rule.rewrite(&x, &m).unwrap();
+    assert_eq!(out.state.n_parts(inon), 1);
+    assert!(out.added.is_empty(), "{:?}", out.added);
+}

@@ -1,0 +1,240 @@
+//! The goal test, compiled once: a monic, pin-respecting search for the goal pattern, with the
+//! forbidden extensions checked at each candidate match; and the goal's atoms (one per top part
+//! of the pattern with everything it points to) for the goal-count heuristic.
+
+use crate::problem::{Goal, Pin};
+use catplan_core::hom::Assignment;
+use catplan_core::{AttrTypeId, CSet, HomOptions, Morphism, ObId, Part, SearchPlan, Value, UNDEF};
+use std::ops::ControlFlow;
+use std::sync::Arc;
+
+/// A copy of `pattern` whose only labels are its pins (so a label-respecting search pins
+/// exactly those parts).
+pub(crate) fn with_pin_labels(pattern: &CSet, pins: &[Pin]) -> CSet {
+    let mut p = pattern.clone();
+    let s = p.schema().clone();
+    for o in s.obs() {
+        for x in p.parts(o) {
+            if p.label(o, x).is_some() {
+                p.set_label(o, x, None);
+            }
+        }
+    }
+    for pin in pins {
+        p.set_label(pin.ob, pin.part, Some(Arc::from(pin.label.as_str())));
+    }
+    p
+}
+
+/// A forbidden extension, compiled with the goal's parts fixed.
+#[derive(Clone, Debug)]
+struct ForbidPlan {
+    plan: SearchPlan,
+    map: Morphism,
+    bound: Vec<(ObId, Part)>,
+    bound_vars: Vec<(AttrTypeId, u32)>,
+}
+
+/// The compiled goal test.
+#[derive(Clone, Debug)]
+pub struct GoalChecker {
+    plan: SearchPlan,
+    goal: Goal,
+    forbids: Vec<ForbidPlan>,
+    atoms: Vec<SearchPlan>,
+}
+
+impl GoalChecker {
+    /// Compiles the goal's searches.
+    pub fn new(goal: &Goal) -> GoalChecker {
+        let opts = HomOptions { labels: true, ..HomOptions::monic() };
+        let pattern = with_pin_labels(&goal.pattern, &goal.pins);
+        let plan = SearchPlan::compile(&pattern, &opts, &[]);
+        let s = goal.pattern.schema().clone();
+        let forbids = goal
+            .forbid
+            .iter()
+            .map(|f| {
+                let fp = with_pin_labels(&f.pattern, &f.pins);
+                let bound: Vec<(ObId, Part)> = s
+                    .obs()
+                    .flat_map(|o| {
+                        let mut v = f.map.components[o.idx()].clone();
+                        v.sort_unstable();
+                        v.dedup();
+                        v.into_iter().map(move |x| (o, x))
+                    })
+                    .collect();
+                let mut bound_vars = Vec::new();
+                for t in s.attrtypes() {
+                    for v in &f.map.var_components[t.idx()] {
+                        if let Value::Var(i) = v {
+                            if !bound_vars.contains(&(t, *i)) {
+                                bound_vars.push((t, *i));
+                            }
+                        }
+                    }
+                }
+                let plan = SearchPlan::compile_with_vars(&fp, &opts, &bound, &bound_vars);
+                ForbidPlan { plan, map: f.map.clone(), bound, bound_vars }
+            })
+            .collect();
+        let atoms = goal_atoms(&pattern).iter().map(|a| SearchPlan::compile(a, &opts, &[])).collect();
+        GoalChecker { plan, goal: goal.clone(), forbids, atoms }
+    }
+
+    /// Whether the goal holds in `x`.
+    pub fn holds(&self, x: &CSet) -> bool {
+        self.find(x).is_some()
+    }
+
+    /// A match of the goal in `x` that no forbidden pattern extends, if one exists.
+    pub fn find(&self, x: &CSet) -> Option<Morphism> {
+        let mut out = None;
+        let _ = self.plan.run(x, &[], None, &mut |a| {
+            if self.forbids.iter().any(|f| self.extends(x, a, f)) {
+                ControlFlow::Continue(())
+            } else {
+                out = Some(a.to_morphism());
+                ControlFlow::Break(())
+            }
+        });
+        out
+    }
+
+    /// Whether some match of the goal pattern itself exists (ignoring forbidden patterns).
+    pub fn pattern_embeds(&self, x: &CSet) -> bool {
+        self.plan.run(x, &[], None, &mut |_| ControlFlow::Break(())).is_break()
+    }
+
+    /// The goal this checker was compiled from.
+    pub fn goal(&self) -> &Goal {
+        &self.goal
+    }
+
+    /// The number of goal atoms (see [`GoalChecker::unsatisfied_atoms`]).
+    pub fn n_atoms(&self) -> usize {
+        self.atoms.len()
+    }
+
+    /// How many of the goal's atoms do not embed in `x` on their own. An atom is a top part of
+    /// the goal pattern (one nothing else in the pattern points at) with everything it points
+    /// to; each is checked separately, respecting pins.
+    pub fn unsatisfied_atoms(&self, x: &CSet) -> usize {
+        self.atoms.iter().filter(|p| p.run(x, &[], None, &mut |_| ControlFlow::Break(())).is_continue()).count()
+    }
+
+    /// Whether the candidate goal match extends to the forbidden pattern.
+    fn extends(&self, x: &CSet, a: &Assignment<'_>, f: &ForbidPlan) -> bool {
+        let pattern = &self.goal.pattern;
+        let mut values = Vec::with_capacity(f.bound.len());
+        for &(o, y) in &f.bound {
+            let mut img = UNDEF;
+            for g in pattern.parts(o).filter(|&g| f.map.at(o, g) == y) {
+                let v = a.get(o, g);
+                if img != UNDEF && img != v {
+                    return false;
+                }
+                img = v;
+            }
+            values.push(img);
+        }
+        let vars: Vec<Value> = f
+            .bound_vars
+            .iter()
+            .map(|&(t, j)| {
+                let src = f.map.var_components[t.idx()].iter().position(|v| *v == Value::Var(j));
+                src.and_then(|i| a.var(t, i as u32).cloned()).unwrap_or(Value::Var(u32::MAX))
+            })
+            .collect();
+        f.plan.run_with_vars(x, &values, &vars, None, &mut |_| ControlFlow::Break(())).is_break()
+    }
+}
+
+/// The atoms of a pattern: for each top part (no other part points at it), the sub-C-set of
+/// everything it reaches; parts on cycles that no top reaches get atoms of their own.
+pub(crate) fn goal_atoms(pattern: &CSet) -> Vec<CSet> {
+    let s = pattern.schema().clone();
+    let mut pointed: Vec<Vec<bool>> = s.obs().map(|o| vec![false; pattern.n_parts(o) as usize]).collect();
+    for h in s.homs() {
+        let (d, c) = (s.hom(h).dom, s.hom(h).codom);
+        for x in pattern.parts(d) {
+            let y = pattern.subpart(x, h);
+            if y != UNDEF && !(d == c && y == x) {
+                pointed[c.idx()][y as usize] = true;
+            }
+        }
+    }
+    let mut covered: Vec<Vec<bool>> = s.obs().map(|o| vec![false; pattern.n_parts(o) as usize]).collect();
+    let mut roots = Vec::new();
+    for o in s.obs() {
+        for x in pattern.parts(o) {
+            if !pointed[o.idx()][x as usize] {
+                roots.push((o, x));
+            }
+        }
+    }
+    let mut atoms = Vec::new();
+    for &(o, x) in &roots {
+        atoms.push(closure(pattern, o, x, &mut covered));
+    }
+    for o in s.obs() {
+        for x in pattern.parts(o) {
+            if !covered[o.idx()][x as usize] {
+                atoms.push(closure(pattern, o, x, &mut covered));
+            }
+        }
+    }
+    atoms
+}
+
+/// The sub-C-set of `pattern` generated by one part (it and everything it points to), with
+/// labels and attribute values copied (variables renumbered).
+fn closure(pattern: &CSet, ob: ObId, x: Part, covered: &mut [Vec<bool>]) -> CSet {
+    let s = pattern.schema().clone();
+    let mut ids: Vec<Vec<Part>> = s.obs().map(|o| vec![UNDEF; pattern.n_parts(o) as usize]).collect();
+    let mut out = CSet::new(s.clone());
+    let mut stack = vec![(ob, x)];
+    let mut order = Vec::new();
+    while let Some((o, p)) = stack.pop() {
+        if ids[o.idx()][p as usize] != UNDEF {
+            continue;
+        }
+        ids[o.idx()][p as usize] = out.add_part(o);
+        covered[o.idx()][p as usize] = true;
+        order.push((o, p));
+        for &h in s.homs_out(o) {
+            stack.push((s.hom(h).codom, pattern.subpart(p, h)));
+        }
+    }
+    let mut var_map: Vec<rustc_hash::FxHashMap<u32, u32>> = s.attrtypes().map(|_| Default::default()).collect();
+    for t in s.attrtypes() {
+        out.set_n_vars(t, 0);
+    }
+    for &(o, p) in &order {
+        let id = ids[o.idx()][p as usize];
+        for &h in s.homs_out(o) {
+            let c = s.hom(h).codom;
+            out.set_subpart(id, h, ids[c.idx()][pattern.subpart(p, h) as usize]);
+        }
+        for &a in s.attrs_of(o) {
+            let t = s.attr_codom(a);
+            let v = match pattern.attr(p, a) {
+                Value::Var(i) => {
+                    let next = var_map[t.idx()].len() as u32;
+                    let j = *var_map[t.idx()].entry(*i).or_insert(next);
+                    Value::Var(j)
+                }
+                v => v.clone(),
+            };
+            out.set_attr(id, a, v);
+        }
+        if let Some(l) = pattern.label_arc(o, p) {
+            out.set_label(o, id, Some(l.clone()));
+        }
+    }
+    for t in s.attrtypes() {
+        out.set_n_vars(t, var_map[t.idx()].len() as u32);
+    }
+    out
+}

@@ -1,0 +1,156 @@
+//! Heuristics: estimates of the cost from a state to the goal.
+//!
+//! | name | estimate | admissible |
+//! |---|---|---|
+//! | `blind` | 0 | yes |
+//! | `goalcount` | goal atoms not embeddable × cheapest rule cost | no (see [`goalcount`](self)) |
+//! | `hmax` | relaxed cost of the costliest precondition chain | yes |
+//! | `hadd` | relaxed costs summed over preconditions | no |
+//! | `hff` | cost of a relaxed plan | no |
+//!
+//! A* returns optimal plans with the admissible ones ([`HeuristicKind::admissible`]).
+
+mod blind;
+mod goalcount;
+pub(crate) mod relaxed;
+
+pub use relaxed::RelaxError;
+
+use crate::goal::GoalChecker;
+use crate::problem::Problem;
+use crate::successor::Successors;
+use catplan_core::{CSet, Part};
+use relaxed::{FactCols, Relaxation, RelaxedKind};
+use serde::{Deserialize, Serialize};
+
+/// Which heuristic a search uses.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HeuristicKind {
+    /// 0 everywhere.
+    #[default]
+    Blind,
+    /// Goal atoms that do not embed.
+    #[serde(rename = "goalcount")]
+    GoalCount,
+    /// The relaxed max heuristic.
+    HMax,
+    /// The relaxed additive heuristic.
+    HAdd,
+    /// The FF heuristic: the cost of a relaxed plan.
+    #[serde(rename = "hff")]
+    HFF,
+}
+
+impl HeuristicKind {
+    /// Whether the estimate never exceeds the true cost (so A* with it is optimal).
+    pub fn admissible(self) -> bool {
+        matches!(self, HeuristicKind::Blind | HeuristicKind::HMax)
+    }
+    /// Whether the heuristic can name preferred operators.
+    pub fn has_preferred(self) -> bool {
+        matches!(self, HeuristicKind::HAdd | HeuristicKind::HFF)
+    }
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            HeuristicKind::Blind => "blind",
+            HeuristicKind::GoalCount => "goalcount",
+            HeuristicKind::HMax => "hmax",
+            HeuristicKind::HAdd => "hadd",
+            HeuristicKind::HFF => "hff",
+        }
+    }
+}
+
+impl std::str::FromStr for HeuristicKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<HeuristicKind, String> {
+        Ok(match s {
+            "blind" => HeuristicKind::Blind,
+            "goalcount" | "goal-count" => HeuristicKind::GoalCount,
+            "hmax" => HeuristicKind::HMax,
+            "hadd" => HeuristicKind::HAdd,
+            "hff" | "ff" => HeuristicKind::HFF,
+            _ => return Err(format!("unknown heuristic `{s}` (blind, goalcount, hmax, hadd, hff)")),
+        })
+    }
+}
+
+/// A heuristic's value at a state, with the ground actions it prefers.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Evaluation {
+    pub(crate) h: f64,
+    pub(crate) preferred: Vec<u32>,
+}
+
+/// A heuristic ready to evaluate states.
+pub(crate) enum Heuristic {
+    Blind,
+    GoalCount { min_cost: f64 },
+    Relaxed { relax: Box<Relaxation>, kind: RelaxedKind },
+}
+
+impl Heuristic {
+    pub(crate) fn new(
+        kind: HeuristicKind,
+        problem: &Problem,
+        init: &CSet,
+        succ: &Successors<'_>,
+    ) -> Result<Heuristic, RelaxError> {
+        let min_cost = problem.rules.iter().map(|r| r.cost).fold(f64::INFINITY, f64::min);
+        let min_cost = if min_cost.is_finite() { min_cost } else { 0.0 };
+        let relaxed = |k| -> Result<Heuristic, RelaxError> {
+            Ok(Heuristic::Relaxed { relax: Box::new(Relaxation::build(problem, init, succ)?), kind: k })
+        };
+        match kind {
+            HeuristicKind::Blind => Ok(Heuristic::Blind),
+            HeuristicKind::GoalCount => Ok(Heuristic::GoalCount { min_cost }),
+            HeuristicKind::HMax => relaxed(RelaxedKind::Max),
+            HeuristicKind::HAdd => relaxed(RelaxedKind::Add),
+            HeuristicKind::HFF => relaxed(RelaxedKind::Ff),
+        }
+    }
+
+    /// The relaxation, when the heuristic tracks facts.
+    pub(crate) fn relaxation(&self) -> Option<&Relaxation> {
+        match self {
+            Heuristic::Relaxed { relax, .. } => Some(relax),
+            _ => None,
+        }
+    }
+
+    pub(crate) fn evaluate(
+        &mut self,
+        goal: &GoalChecker,
+        x: &CSet,
+        facts: Option<&FactCols>,
+        want_preferred: bool,
+    ) -> Evaluation {
+        match self {
+            Heuristic::Blind => Evaluation { h: blind::blind(), preferred: Vec::new() },
+            Heuristic::GoalCount { min_cost } => {
+                Evaluation { h: goalcount::goal_count(goal, x, *min_cost), preferred: Vec::new() }
+            }
+            Heuristic::Relaxed { relax, kind } => {
+                let facts = facts.expect("relaxed heuristics track facts");
+                let (h, preferred) = relax.evaluate(facts, *kind, want_preferred);
+                Evaluation { h, preferred }
+            }
+        }
+    }
+
+    /// The ground action of a successor (for preferred operators).
+    pub(crate) fn action_of(
+        &self,
+        rule: usize,
+        images: &[Part],
+        facts: Option<&FactCols>,
+        problem: &Problem,
+    ) -> Option<u32> {
+        match (self, facts) {
+            (Heuristic::Relaxed { relax, .. }, Some(f)) => relax.action_of(rule, images, f, &problem.rules[rule]),
+            _ => None,
+        }
+    }
+}

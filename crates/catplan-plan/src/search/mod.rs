@@ -1,0 +1,537 @@
+//! The searches: breadth-first, uniform-cost, A*, weighted A*, greedy best-first (eager, and
+//! lazy with deferred evaluation) and the depth-first baseline of AlgebraicPlanning.jl.
+//!
+//! All but the baseline share an [`Engine`]: the compiled rules and goal, the state store
+//! (states identified up to isomorphism, see [`crate::store`]), one record per stored state
+//! (its cheapest known parent and the match that led to it), the heuristic, the limits and the
+//! statistics. A plan is read off the parent records and replayed from the labelled initial
+//! state, carrying each stored match over to the replayed state by an isomorphism where the
+//! stored state was reached along another path.
+
+mod best_first;
+mod bfs;
+mod dfs;
+mod lazy;
+
+use crate::goal::GoalChecker;
+use crate::heuristic::relaxed::FactCols;
+use crate::heuristic::{Evaluation, Heuristic, HeuristicKind, RelaxError};
+use crate::limits::{Budget, LimitKind, Limits};
+use crate::plan::{Plan, PlanStep};
+use crate::problem::{Problem, ProblemError};
+use crate::replay::{apply_labelled, keep_labels, step_of};
+use crate::stats::Stats;
+use crate::store::{same_tables, Dedupe, Lookup, StateId, StateStore};
+use crate::successor::Successors;
+use catplan_core::{CSet, Morphism, Part, Rewritten};
+use rustc_hash::FxHashSet;
+use serde::{Deserialize, Serialize};
+use std::sync::Arc;
+use thiserror::Error;
+
+/// Which search.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Breadth-first: fewest steps (optimal for unit costs); goal test at generation.
+    Bfs,
+    /// Uniform-cost (Dijkstra): optimal.
+    Ucs,
+    /// A*: optimal with an admissible heuristic (see [`HeuristicKind::admissible`]).
+    #[default]
+    Astar,
+    /// Greedy best-first by the heuristic alone, eager evaluation.
+    Gbfs,
+    /// Greedy best-first with deferred evaluation: successors are queued with their parent's
+    /// estimate and evaluated only when taken from the queue.
+    LazyGbfs,
+    /// Weighted A*, `f = g + w·h` ([`SearchConfig::weight`]).
+    Wastar,
+    /// The authors' baseline: depth-first up to [`SearchConfig::depth_bound`] steps, rules and
+    /// matches in order, no repeated-state detection.
+    Dfs,
+}
+
+impl Algorithm {
+    /// Whether the search returns optimal plans (with an admissible heuristic for A*).
+    pub fn optimal(self) -> bool {
+        matches!(self, Algorithm::Ucs | Algorithm::Astar)
+    }
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Bfs => "bfs",
+            Algorithm::Ucs => "ucs",
+            Algorithm::Astar => "astar",
+            Algorithm::Gbfs => "gbfs",
+            Algorithm::LazyGbfs => "lazy-gbfs",
+            Algorithm::Wastar => "wastar",
+            Algorithm::Dfs => "dfs",
+        }
+    }
+}
+
+impl std::str::FromStr for Algorithm {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Algorithm, String> {
+        Ok(match s {
+            "bfs" => Algorithm::Bfs,
+            "ucs" => Algorithm::Ucs,
+            "astar" | "a*" => Algorithm::Astar,
+            "gbfs" => Algorithm::Gbfs,
+            "lazy-gbfs" | "lazy_gbfs" | "lazy" => Algorithm::LazyGbfs,
+            "wastar" | "wa*" => Algorithm::Wastar,
+            "dfs" => Algorithm::Dfs,
+            _ => return Err(format!("unknown search `{s}` (bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs)")),
+        })
+    }
+}
+
+/// How to search.
+#[derive(Clone, Debug)]
+pub struct SearchConfig {
+    /// The search.
+    pub algorithm: Algorithm,
+    /// The heuristic (ignored by bfs, ucs and dfs).
+    pub heuristic: HeuristicKind,
+    /// The weight of weighted A* (default 2).
+    pub weight: f64,
+    /// The depth bound of the depth-first baseline (default 20).
+    pub depth_bound: u32,
+    /// Use the heuristic's preferred operators in the greedy searches (a second queue of
+    /// preferred successors, taken in turn with the first); default on.
+    pub preferred_operators: bool,
+    /// How states are identified (default: up to isomorphism).
+    pub dedupe: Dedupe,
+    /// Resource limits.
+    pub limits: Limits,
+    /// Call the progress callback every this many expansions (0: never).
+    pub progress_every: u64,
+}
+
+impl Default for SearchConfig {
+    fn default() -> SearchConfig {
+        SearchConfig {
+            algorithm: Algorithm::Astar,
+            heuristic: HeuristicKind::Blind,
+            weight: 2.0,
+            depth_bound: 20,
+            preferred_operators: true,
+            dedupe: Dedupe::Isomorphism,
+            limits: Limits::default(),
+            progress_every: 1000,
+        }
+    }
+}
+
+impl SearchConfig {
+    /// A configuration with this search and heuristic, the rest default.
+    pub fn new(algorithm: Algorithm, heuristic: HeuristicKind) -> SearchConfig {
+        SearchConfig { algorithm, heuristic, ..SearchConfig::default() }
+    }
+}
+
+/// How a search ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Status {
+    /// A plan was found.
+    Solved,
+    /// The whole reachable state space was searched: no plan exists.
+    Unsolvable,
+    /// A limit stopped the search first ([`SearchResult::limit`] says which).
+    Limit,
+}
+
+/// The outcome of a search; serializes as
+/// `{"status": …, "limit": …, "cost": …, "steps": [{"rule": …, "bindings": {…}}], "stats": {…}}`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SearchResult {
+    /// How it ended.
+    pub status: Status,
+    /// The limit that ended it, when `status` is `limit`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub limit: Option<LimitKind>,
+    /// The plan's cost, when solved.
+    pub cost: Option<f64>,
+    /// The plan's steps, when solved (empty otherwise).
+    pub steps: Vec<PlanStep>,
+    /// What the search did.
+    pub stats: Stats,
+}
+
+impl SearchResult {
+    /// The plan, when solved.
+    pub fn plan(&self) -> Option<Plan> {
+        self.cost.map(|cost| Plan { cost, steps: self.steps.clone() })
+    }
+    /// Whether a plan was found.
+    pub fn solved(&self) -> bool {
+        self.status == Status::Solved
+    }
+}
+
+/// A snapshot for a progress line.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Progress {
+    /// States expanded so far.
+    pub expanded: u64,
+    /// States generated so far.
+    pub generated: u64,
+    /// Distinct states stored.
+    pub stored: u64,
+    /// Entries in the open list.
+    pub open: usize,
+    /// Cost so far of the state just expanded.
+    pub g: f64,
+    /// Its heuristic value.
+    pub h: f64,
+    /// Seconds since the start.
+    pub elapsed_secs: f64,
+}
+
+/// Why no search could be run.
+#[derive(Clone, Debug, Error, PartialEq)]
+pub enum PlanError {
+    /// The problem is malformed.
+    #[error(transparent)]
+    Problem(#[from] ProblemError),
+    /// The heuristic cannot be built for this problem.
+    #[error(transparent)]
+    Heuristic(#[from] RelaxError),
+    /// A plan found by the search did not replay (a bug; please report).
+    #[error("internal error: {0}")]
+    Internal(String),
+}
+
+/// Searches for a plan.
+///
+/// # Errors
+/// [`PlanError`] when the problem is malformed or the heuristic cannot be built; running out
+/// of a limit is not an error (the result says `limit`).
+pub fn plan(problem: &Problem, config: &SearchConfig) -> Result<SearchResult, PlanError> {
+    plan_with_progress(problem, config, &mut |_| {})
+}
+
+/// Searches for a plan, calling `progress` every [`SearchConfig::progress_every`] expansions.
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_with_progress(
+    problem: &Problem,
+    config: &SearchConfig,
+    progress: &mut dyn FnMut(&Progress),
+) -> Result<SearchResult, PlanError> {
+    problem.check()?;
+    if config.algorithm == Algorithm::Dfs {
+        return dfs::search(problem, config, progress);
+    }
+    let heuristic = match config.algorithm {
+        Algorithm::Bfs | Algorithm::Ucs => HeuristicKind::Blind,
+        _ => config.heuristic,
+    };
+    let mut engine = Engine::new(problem, config, heuristic, progress)?;
+    let outcome = match config.algorithm {
+        Algorithm::Bfs => bfs::search(&mut engine),
+        Algorithm::LazyGbfs => lazy::search(&mut engine),
+        a => best_first::search(&mut engine, a),
+    };
+    engine.finish(outcome)
+}
+
+/// How the search loop ended.
+pub(crate) enum Outcome {
+    Solved(StateId),
+    Unsolvable,
+    Limit(LimitKind),
+}
+
+/// What the search knows of a stored state.
+#[derive(Clone, Debug)]
+pub(crate) struct NodeInfo {
+    pub(crate) parent: StateId,
+    pub(crate) rule: u32,
+    pub(crate) images: Box<[Part]>,
+    pub(crate) g: f64,
+    pub(crate) depth: u32,
+    pub(crate) h: f64,
+    pub(crate) closed: bool,
+}
+
+pub(crate) const NO_PARENT: StateId = StateId::MAX;
+
+/// A generated successor before it is stored.
+pub(crate) struct Child {
+    pub(crate) rule: usize,
+    pub(crate) images: Box<[Part]>,
+    pub(crate) rw: Rewritten,
+}
+
+/// Shared machinery of the searches.
+pub(crate) struct Engine<'p, 'c> {
+    pub(crate) problem: &'p Problem,
+    pub(crate) config: &'c SearchConfig,
+    pub(crate) succ: Successors<'p>,
+    pub(crate) goal: GoalChecker,
+    pub(crate) store: StateStore,
+    pub(crate) nodes: Vec<NodeInfo>,
+    pub(crate) facts: Vec<Option<FactCols>>,
+    pub(crate) heuristic: Heuristic,
+    pub(crate) stats: Stats,
+    pub(crate) budget: Budget,
+    progress: &'c mut dyn FnMut(&Progress),
+    /// The labels that identify states: those the goal pins.
+    pinned: FxHashSet<Arc<str>>,
+}
+
+impl<'p, 'c> Engine<'p, 'c> {
+    pub(crate) fn new(
+        problem: &'p Problem,
+        config: &'c SearchConfig,
+        heuristic: HeuristicKind,
+        progress: &'c mut dyn FnMut(&Progress),
+    ) -> Result<Engine<'p, 'c>, PlanError> {
+        let budget = Budget::new(&config.limits);
+        let succ = Successors::new(&problem.rules);
+        let goal = GoalChecker::new(&problem.goal);
+        let pinned = problem.goal.pinned_labels();
+        let init = keep_labels(&problem.init, &pinned);
+        let heuristic = Heuristic::new(heuristic, problem, &init, &succ)?;
+        let mut store = StateStore::new(config.dedupe);
+        let Lookup::New(root) = store.insert(init) else { unreachable!("the store starts empty") };
+        let facts = vec![heuristic.relaxation().map(|r| r.init_facts())];
+        let nodes = vec![NodeInfo {
+            parent: NO_PARENT,
+            rule: 0,
+            images: Box::new([]),
+            g: 0.0,
+            depth: 0,
+            h: f64::NAN,
+            closed: false,
+        }];
+        debug_assert_eq!(root, 0);
+        let stats = Stats { relaxed_size: heuristic.relaxation().map(|r| r.size()), ..Stats::default() };
+        Ok(Engine { problem, config, succ, goal, store, nodes, facts, heuristic, stats, budget, progress, pinned })
+    }
+
+    /// Checks the limits.
+    pub(crate) fn limit_hit(&mut self) -> Option<LimitKind> {
+        let store = &self.store;
+        self.budget.check(store.len() as u64, || store.approx_bytes() as u64)
+    }
+
+    /// Reports progress every so many expansions.
+    pub(crate) fn tick(&mut self, id: StateId, open: usize) {
+        let every = self.config.progress_every;
+        if every > 0 && self.stats.expanded % every == 0 {
+            let n = &self.nodes[id as usize];
+            let p = Progress {
+                expanded: self.stats.expanded,
+                generated: self.stats.generated,
+                stored: self.store.len() as u64,
+                open,
+                g: n.g,
+                h: n.h,
+                elapsed_secs: self.budget.elapsed().as_secs_f64(),
+            };
+            (self.progress)(&p);
+        }
+    }
+
+    /// Whether the goal holds in a stored state.
+    pub(crate) fn is_goal(&self, id: StateId) -> bool {
+        self.goal.holds(self.store.get(id))
+    }
+
+    /// The valid matches of every rule in a stored state, flattened.
+    pub(crate) fn matches(&mut self, id: StateId) -> Vec<(usize, Box<[Part]>)> {
+        let ms = self.succ.all_matches(self.store.get(id));
+        self.stats.matches += ms.len() as u64;
+        ms
+    }
+
+    /// Applies one match to a stored state.
+    pub(crate) fn apply(&mut self, id: StateId, rule: usize, images: Box<[Part]>) -> Child {
+        let x = self.store.get(id);
+        let m = self.succ.unflatten(rule, &images, x);
+        let rw = self.succ.apply(x, rule, &m).expect("a valid match rewrites");
+        self.stats.generated += 1;
+        Child { rule, images, rw }
+    }
+
+    /// Every successor of a stored state.
+    pub(crate) fn successors(&mut self, id: StateId) -> Vec<Child> {
+        self.matches(id).into_iter().map(|(r, im)| self.apply(id, r, im)).collect()
+    }
+
+    /// Stores a successor of `parent`. New states get a record; for duplicates the caller
+    /// decides whether the new path is better ([`Engine::relink`]).
+    pub(crate) fn insert(&mut self, parent: StateId, child: Child) -> (Lookup, f64, Box<[Part]>, usize) {
+        let facts = match (self.heuristic.relaxation(), &self.facts[parent as usize]) {
+            (Some(r), Some(pf)) => {
+                Some(r.child_facts(pf, child.rule, &child.images, &child.rw, self.store.get(parent)))
+            }
+            _ => None,
+        };
+        let cost = self.problem.rules[child.rule].cost;
+        let g = self.nodes[parent as usize].g + cost;
+        let depth = self.nodes[parent as usize].depth + 1;
+        let (rule, images) = (child.rule, child.images);
+        let lookup = self.store.insert(child.rw.state);
+        match lookup {
+            Lookup::New(id) => {
+                debug_assert_eq!(id as usize, self.nodes.len());
+                self.nodes.push(NodeInfo {
+                    parent,
+                    rule: rule as u32,
+                    images: images.clone(),
+                    g,
+                    depth,
+                    h: f64::NAN,
+                    closed: false,
+                });
+                self.facts.push(facts);
+                self.stats.max_depth = self.stats.max_depth.max(depth);
+            }
+            Lookup::Duplicate { exact, .. } => {
+                self.stats.duplicates += 1;
+                if !exact {
+                    self.stats.iso_duplicates += 1;
+                }
+            }
+        }
+        (lookup, g, images, rule)
+    }
+
+    /// Makes `parent` (with match `images` of `rule`, reaching cost `g`) the best path to `id`.
+    pub(crate) fn relink(&mut self, id: StateId, parent: StateId, rule: usize, images: Box<[Part]>, g: f64) {
+        let depth = self.nodes[parent as usize].depth + 1;
+        let n = &mut self.nodes[id as usize];
+        n.parent = parent;
+        n.rule = rule as u32;
+        n.images = images;
+        n.g = g;
+        n.depth = depth;
+    }
+
+    /// Evaluates the heuristic at a stored state (cached).
+    pub(crate) fn evaluate(&mut self, id: StateId, want_preferred: bool) -> Evaluation {
+        let n = &self.nodes[id as usize];
+        if !n.h.is_nan() && !want_preferred {
+            return Evaluation { h: n.h, preferred: Vec::new() };
+        }
+        let e =
+            self.heuristic.evaluate(&self.goal, self.store.get(id), self.facts[id as usize].as_ref(), want_preferred);
+        self.stats.evaluated += 1;
+        self.nodes[id as usize].h = e.h;
+        if id == 0 {
+            self.stats.initial_h = Some(e.h);
+        }
+        e
+    }
+
+    /// The ground action of a successor, for preferred operators.
+    pub(crate) fn action_of(&self, parent: StateId, rule: usize, images: &[Part]) -> Option<u32> {
+        self.heuristic.action_of(rule, images, self.facts[parent as usize].as_ref(), self.problem)
+    }
+
+    /// Turns the loop's outcome into a result: extracts and replays the plan, fills the stats.
+    fn finish(mut self, outcome: Outcome) -> Result<SearchResult, PlanError> {
+        let (status, limit, plan) = match outcome {
+            Outcome::Solved(id) => (Status::Solved, None, Some(self.extract(id)?)),
+            Outcome::Unsolvable => (Status::Unsolvable, None, None),
+            Outcome::Limit(k) => (Status::Limit, Some(k), None),
+        };
+        self.stats.stored = self.store.len() as u64;
+        let c = self.store.counters();
+        self.stats.iso_tests = c.iso_tests;
+        self.stats.hash_collisions = c.collisions;
+        let store = &self.store;
+        self.budget.sample_memory(|| store.approx_bytes() as u64);
+        fill_times(&mut self.stats, &self.budget);
+        Ok(SearchResult {
+            status,
+            limit,
+            cost: plan.as_ref().map(|p| p.cost),
+            steps: plan.map(|p| p.steps).unwrap_or_default(),
+            stats: self.stats,
+        })
+    }
+
+    /// Reads the plan off the parent records and replays it from the labelled initial state.
+    fn extract(&self, goal: StateId) -> Result<Plan, PlanError> {
+        let mut chain = vec![goal];
+        while self.nodes[*chain.last().expect("nonempty") as usize].parent != NO_PARENT {
+            chain.push(self.nodes[*chain.last().expect("nonempty") as usize].parent);
+        }
+        chain.reverse();
+        let mut hops = Vec::new();
+        for w in chain.windows(2) {
+            let n = &self.nodes[w[1] as usize];
+            hops.push(Hop {
+                rule: n.rule as usize,
+                images: n.images.clone(),
+                from: self.store.get(w[0]),
+                to: Some(self.store.get(w[1])),
+            });
+        }
+        replay_hops(self.problem, &self.succ, &self.pinned, &hops)
+    }
+}
+
+/// Fills the time, rate and memory statistics.
+pub(crate) fn fill_times(stats: &mut Stats, budget: &Budget) {
+    let t = budget.elapsed().as_secs_f64();
+    stats.time_secs = t;
+    stats.states_per_second = if t > 0.0 { stats.expanded as f64 / t } else { 0.0 };
+    stats.peak_memory_mb = budget.peak_mb();
+}
+
+/// One step of a path found by a search: the rule, the match in the state it was found in,
+/// and the state it led to (if stored, for carrying matches across isomorphic states).
+pub(crate) struct Hop<'a> {
+    pub(crate) rule: usize,
+    pub(crate) images: Box<[Part]>,
+    pub(crate) from: &'a CSet,
+    pub(crate) to: Option<&'a CSet>,
+}
+
+/// Replays a path from the labelled initial state, mapping each stored match onto the replayed
+/// state (the identity where ids agree, an isomorphism where the stored state was first reached
+/// along another path).
+pub(crate) fn replay_hops(
+    problem: &Problem,
+    succ: &Successors<'_>,
+    pinned: &FxHashSet<Arc<str>>,
+    hops: &[Hop<'_>],
+) -> Result<Plan, PlanError> {
+    let mut full = problem.init.clone();
+    let mut phi: Option<Morphism> = None;
+    let mut steps = Vec::new();
+    let mut cost = 0.0;
+    for (i, hop) in hops.iter().enumerate() {
+        let images = match &phi {
+            Some(p) => succ.map_images(hop.rule, &hop.images, p),
+            None => hop.images.clone(),
+        };
+        let m = succ.unflatten(hop.rule, &images, &full);
+        steps.push(step_of(problem, hop.rule, &m, &full));
+        let rule = &problem.rules[hop.rule];
+        let rw = apply_labelled(rule, &full, &m, i + 1)
+            .map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?;
+        full = rw.state;
+        cost += rule.cost;
+        if let Some(to) = hop.to {
+            let strip = keep_labels(&full, pinned);
+            phi = if same_tables(to, &strip) {
+                None
+            } else {
+                Some(catplan_core::isomorphism(to, &strip, true).ok_or_else(|| {
+                    PlanError::Internal(format!("step {} leads to a state not isomorphic to the stored one", i + 1))
+                })?)
+            };
+        }
+        let _ = hop.from;
+    }
+    Ok(Plan { cost, steps })
+}

@@ -1,0 +1,142 @@
+//! Successor generation: every rule compiled once (its match search and its negative
+//! conditions, from the core), run against each expanded state; matches are kept as flat
+//! arrays of part ids so a search node costs a few words, and turned back into [`Match`]es
+//! (variables read off the state) when a rewrite needs them.
+
+use catplan_core::{AttrId, CSet, CompiledRule, Match, Morphism, ObId, Part, RewriteError, Rewritten, Rule, Value};
+use std::ops::ControlFlow;
+
+/// Where each variable of a rule's left-hand side can be read from: an attribute of a part.
+#[derive(Clone, Debug)]
+struct RuleShape {
+    /// Offset of each object type's parts in the flat image array.
+    offsets: Vec<usize>,
+    /// Per attribute type, per variable: an `L` part and attribute holding it.
+    var_sources: Vec<Vec<Option<(ObId, Part, AttrId)>>>,
+}
+
+/// The rules of a problem, compiled for matching.
+pub struct Successors<'p> {
+    rules: &'p [Rule],
+    compiled: Vec<CompiledRule<'p>>,
+    shapes: Vec<RuleShape>,
+}
+
+impl<'p> Successors<'p> {
+    /// Compiles every rule's searches.
+    pub fn new(rules: &'p [Rule]) -> Successors<'p> {
+        let compiled = rules.iter().map(|r| r.compile()).collect();
+        let shapes = rules
+            .iter()
+            .map(|r| {
+                let s = r.lhs.schema();
+                let mut offsets = Vec::new();
+                let mut n = 0;
+                for o in s.obs() {
+                    offsets.push(n);
+                    n += r.lhs.n_parts(o) as usize;
+                }
+                let mut var_sources: Vec<Vec<Option<(ObId, Part, AttrId)>>> =
+                    s.attrtypes().map(|t| vec![None; r.lhs.n_vars(t) as usize]).collect();
+                for a in s.attrs() {
+                    let (o, t) = (s.attr(a).dom, s.attr_codom(a));
+                    for x in r.lhs.parts(o) {
+                        if let Value::Var(i) = r.lhs.attr(x, a) {
+                            var_sources[t.idx()][*i as usize].get_or_insert((o, x, a));
+                        }
+                    }
+                }
+                RuleShape { offsets, var_sources }
+            })
+            .collect();
+        Successors { rules, compiled, shapes }
+    }
+
+    /// The rules.
+    pub fn rules(&self) -> &'p [Rule] {
+        self.rules
+    }
+
+    /// Calls `f(rule index, match)` for every valid match of every rule in `x`, rules in order,
+    /// until `f` breaks.
+    pub fn for_each_match(&self, x: &CSet, f: &mut dyn FnMut(usize, &Match) -> ControlFlow<()>) -> ControlFlow<()> {
+        for (i, c) in self.compiled.iter().enumerate() {
+            c.for_each_match(x, &mut |m| f(i, m))?;
+        }
+        ControlFlow::Continue(())
+    }
+
+    /// Every valid match of every rule in `x`, flattened.
+    pub fn all_matches(&self, x: &CSet) -> Vec<(usize, Box<[Part]>)> {
+        let mut out = Vec::new();
+        let _ = self.for_each_match(x, &mut |i, m| {
+            out.push((i, self.flatten(i, m)));
+            ControlFlow::Continue(())
+        });
+        out
+    }
+
+    /// The images of a match's parts, object type by object type.
+    pub fn flatten(&self, rule: usize, m: &Match) -> Box<[Part]> {
+        let _ = rule;
+        m.morphism.components.iter().flat_map(|c| c.iter().copied()).collect()
+    }
+
+    /// The image of one `L` part in a flat match.
+    pub fn image(&self, rule: usize, images: &[Part], ob: ObId, x: Part) -> Part {
+        images[self.shapes[rule].offsets[ob.idx()] + x as usize]
+    }
+
+    /// Rebuilds a match from its flat images, reading variable bindings off `x`.
+    pub fn unflatten(&self, rule: usize, images: &[Part], x: &CSet) -> Match {
+        let r = &self.rules[rule];
+        let shape = &self.shapes[rule];
+        let s = r.lhs.schema();
+        let components: Vec<Vec<Part>> = s
+            .obs()
+            .map(|o| {
+                let off = shape.offsets[o.idx()];
+                images[off..off + r.lhs.n_parts(o) as usize].to_vec()
+            })
+            .collect();
+        let var_components = shape
+            .var_sources
+            .iter()
+            .map(|vs| {
+                vs.iter()
+                    .enumerate()
+                    .map(|(i, src)| match src {
+                        Some((o, p, a)) => x.attr(components[o.idx()][*p as usize], *a).clone(),
+                        None => Value::Var(i as u32),
+                    })
+                    .collect()
+            })
+            .collect();
+        Match { morphism: Morphism { components, var_components } }
+    }
+
+    /// Rewrites `x` by a rule at a match.
+    ///
+    /// # Errors
+    /// As [`Rule::rewrite`] (a match found by [`Successors::for_each_match`] does not fail).
+    pub fn apply(&self, x: &CSet, rule: usize, m: &Match) -> Result<Rewritten, RewriteError> {
+        self.rules[rule].rewrite(x, m)
+    }
+}
+
+impl Successors<'_> {
+    /// A flat match's images carried along a map of states (`phi` sends the state the match
+    /// lives in to another).
+    pub fn map_images(&self, rule: usize, images: &[Part], phi: &Morphism) -> Box<[Part]> {
+        let r = &self.rules[rule];
+        let shape = &self.shapes[rule];
+        let mut out = images.to_vec();
+        for o in r.lhs.schema().obs() {
+            let off = shape.offsets[o.idx()];
+            for x in 0..r.lhs.n_parts(o) as usize {
+                out[off + x] = phi.components[o.idx()][images[off + x] as usize];
+            }
+        }
+        out.into_boxed_slice()
+    }
+}
