@@ -1,7 +1,7 @@
 //! The searches: breadth-first, uniform-cost, A*, weighted A*, greedy best-first (eager, and
 //! lazy with deferred evaluation) and the depth-first baseline of AlgebraicPlanning.jl.
 //!
-//! All but the baseline share an [`Engine`]: the compiled rules and goal, the state store
+//! All but the baseline share an `Engine`: the compiled rules and goal, the state store
 //! (states identified up to isomorphism, see [`crate::store`]), one record per stored state
 //! (its cheapest known parent and the match that led to it), the heuristic, the limits and the
 //! statistics. A plan is read off the parent records and replayed from the labelled initial
