@@ -357,7 +357,9 @@ impl SearchPlan {
         let s = self.pattern.schema();
         s.obs().all(|o| {
             let (n, m) = (self.pattern.n_parts(o), target.n_parts(o));
-            let monic_ok = !(self.opts.iso || self.opts.monic.contains(o)) || n <= m;
+            // Parts that may share an image (`shared`) need no room of their own.
+            let sharing = self.opts.shared.iter().any(|&(so, _, _)| so == o);
+            let monic_ok = !(self.opts.iso || self.opts.monic.contains(o)) || sharing || n <= m;
             let epic_ok = !(self.opts.iso || self.opts.epic.contains(o)) || n >= m;
             monic_ok && epic_ok && !(self.opts.iso && n != m)
         }) && (!self.opts.iso || s.attrtypes().all(|t| self.pattern.n_vars(t) == target.n_vars(t)))

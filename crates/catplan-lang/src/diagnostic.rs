@@ -110,8 +110,8 @@ pub fn has_errors(diagnostics: &[Diagnostic]) -> bool {
 
 /// The stable diagnostic codes of the front end.
 ///
-/// `E00xx` come from the lexer, `E01xx` from the parser; `E02xx` and up are left to
-/// elaboration (names, types, schemas). `docs/diagnostics.md` explains each one.
+/// `E00xx` come from the lexer, `E01xx` from the parser, `E02xx` from elaboration (names,
+/// types, schemas, rules, problems, imports). `docs/diagnostics.md` explains each one.
 pub mod codes {
     /// A character that starts no token.
     pub const UNEXPECTED_CHAR: &str = "E0001";
@@ -152,6 +152,84 @@ pub mod codes {
     /// An expression nested more deeply than the parser allows.
     pub const NESTING_TOO_DEEP: &str = "E0114";
 
+    /// A schema name that no schema in scope has.
+    pub const UNKNOWN_SCHEMA: &str = "E0201";
+    /// An object type the schema does not declare.
+    pub const UNKNOWN_OBJECT: &str = "E0202";
+    /// A morphism or attribute the schema does not declare.
+    pub const UNKNOWN_ARROW: &str = "E0203";
+    /// An attribute type the schema does not declare.
+    pub const UNKNOWN_ATTRTYPE: &str = "E0204";
+    /// A generator that no visible block declares.
+    pub const UNKNOWN_GENERATOR: &str = "E0205";
+    /// An instance name that names no instance.
+    pub const UNKNOWN_INSTANCE: &str = "E0206";
+    /// A rule name that names no rule.
+    pub const UNKNOWN_RULE: &str = "E0207";
+    /// An `@label` that no element of the initial state carries.
+    pub const UNKNOWN_LABEL: &str = "E0208";
+    /// An attribute variable that the precondition does not bind.
+    pub const UNBOUND_VARIABLE: &str = "E0209";
+    /// A name declared twice in one schema.
+    pub const DUPLICATE_DECL: &str = "E0210";
+    /// Two items with the same name.
+    pub const DUPLICATE_ITEM: &str = "E0211";
+    /// Two generators with the same name where both are visible.
+    pub const DUPLICATE_GENERATOR: &str = "E0212";
+    /// A generator of a block that this block cannot refer to.
+    pub const NOT_VISIBLE: &str = "E0213";
+    /// A morphism or attribute that does not start where the path has arrived.
+    pub const ILL_TYPED_PATH: &str = "E0220";
+    /// Two sides, a value, an operand or a result of the wrong type.
+    pub const TYPE_MISMATCH: &str = "E0221";
+    /// The two sides of an equation are of types that no path connects.
+    pub const NO_PATH: &str = "E0222";
+    /// Several paths could be inserted between the two sides of an equation.
+    pub const AMBIGUOUS_PATH: &str = "E0223";
+    /// An attribute forced to two different values.
+    pub const CONFLICTING_VALUES: &str = "E0224";
+    /// A generator whose representable is infinite.
+    pub const INFINITE_REPRESENTABLE: &str = "E0225";
+    /// A schema equation whose sides start or end at different places.
+    pub const BAD_SCHEMA_EQUATION: &str = "E0226";
+    /// A `unique` declaration with a leg that is not a morphism out of its object.
+    pub const BAD_UNIQUE: &str = "E0227";
+    /// An equation with no element or attribute path on either side.
+    pub const NO_ELEMENT_SIDE: &str = "E0228";
+    /// An `@label` outside a problem's `goal`, `avoid` and `forbid` blocks.
+    pub const LABEL_OUTSIDE_PROBLEM: &str = "E0229";
+    /// A rule deletes a generator that a kept element points to (or that is kept).
+    pub const DANGLING_DELETE: &str = "E0230";
+    /// A rule's `delete` block identifies two kept elements.
+    pub const DELETE_IDENTIFIES_KEPT: &str = "E0231";
+    /// A rule's `add` block gives a kept element's attribute a new value.
+    pub const ADD_CHANGES_KEPT: &str = "E0232";
+    /// A `set` clause that does not name an attribute of a kept or added element.
+    pub const BAD_SET_TARGET: &str = "E0233";
+    /// A `nonmonic` name that is neither a generator of the precondition nor an object type.
+    pub const BAD_NONMONIC: &str = "E0234";
+    /// A negative or non-finite rule cost.
+    pub const BAD_COST: &str = "E0235";
+    /// An item used with a different schema than the one it was declared with.
+    pub const SCHEMA_MISMATCH: &str = "E0236";
+    /// A rule without `: Schema` whose schema cannot be told.
+    pub const SCHEMA_NOT_INFERRED: &str = "E0237";
+    /// An instance that presents an invalid C-set (a `unique` or equation fails).
+    pub const INVALID_INSTANCE: &str = "E0238";
+    /// A rule that the engine refuses (reported with the engine's reason).
+    pub const INVALID_RULE: &str = "E0239";
+    /// An imported file that cannot be read.
+    pub const IMPORT_UNREADABLE: &str = "E0240";
+    /// A file that imports itself, directly or through others.
+    pub const IMPORT_CYCLE: &str = "E0241";
+    /// A schema that extends itself, directly or through others.
+    pub const EXTENDS_CYCLE: &str = "E0242";
+    /// Extended schemas that declare one name with different meanings.
+    pub const EXTENDS_CONFLICT: &str = "E0243";
+    /// (Warning) A `forbid` block implies so many elements that not every way they may
+    /// coincide with the match is checked.
+    pub const FORBID_TOO_LARGE: &str = "E0244";
+
     /// Every code above with a one-line summary, in order; `docs/diagnostics.md` follows it.
     pub const ALL: &[(&str, &str)] = &[
         (UNEXPECTED_CHAR, "unexpected character"),
@@ -173,6 +251,44 @@ pub mod codes {
         (ASSIGN_IN_EXPR, "`=` in an expression"),
         (CHAINED_COMPARISON, "chained comparison"),
         (NESTING_TOO_DEEP, "nesting too deep"),
+        (UNKNOWN_SCHEMA, "unknown schema"),
+        (UNKNOWN_OBJECT, "unknown object type"),
+        (UNKNOWN_ARROW, "unknown morphism or attribute"),
+        (UNKNOWN_ATTRTYPE, "unknown attribute type"),
+        (UNKNOWN_GENERATOR, "unknown generator"),
+        (UNKNOWN_INSTANCE, "unknown instance"),
+        (UNKNOWN_RULE, "unknown rule"),
+        (UNKNOWN_LABEL, "unknown label"),
+        (UNBOUND_VARIABLE, "unbound attribute variable"),
+        (DUPLICATE_DECL, "duplicate schema declaration"),
+        (DUPLICATE_ITEM, "duplicate item"),
+        (DUPLICATE_GENERATOR, "duplicate generator"),
+        (NOT_VISIBLE, "generator not visible here"),
+        (ILL_TYPED_PATH, "ill-typed path"),
+        (TYPE_MISMATCH, "type mismatch"),
+        (NO_PATH, "no path"),
+        (AMBIGUOUS_PATH, "ambiguous path insertion"),
+        (CONFLICTING_VALUES, "conflicting values"),
+        (INFINITE_REPRESENTABLE, "infinite representable"),
+        (BAD_SCHEMA_EQUATION, "ill-typed schema equation"),
+        (BAD_UNIQUE, "ill-typed uniqueness declaration"),
+        (NO_ELEMENT_SIDE, "equation between values"),
+        (LABEL_OUTSIDE_PROBLEM, "label outside a problem"),
+        (DANGLING_DELETE, "dangling delete"),
+        (DELETE_IDENTIFIES_KEPT, "delete identifies kept elements"),
+        (ADD_CHANGES_KEPT, "add changes a kept attribute"),
+        (BAD_SET_TARGET, "bad `set` target"),
+        (BAD_NONMONIC, "bad `nonmonic` name"),
+        (BAD_COST, "bad cost"),
+        (SCHEMA_MISMATCH, "schema mismatch"),
+        (SCHEMA_NOT_INFERRED, "schema not inferred"),
+        (INVALID_INSTANCE, "invalid instance"),
+        (INVALID_RULE, "invalid rule"),
+        (IMPORT_UNREADABLE, "unreadable import"),
+        (IMPORT_CYCLE, "import cycle"),
+        (EXTENDS_CYCLE, "extends cycle"),
+        (EXTENDS_CONFLICT, "conflicting extended schemas"),
+        (FORBID_TOO_LARGE, "forbid block too large (warning)"),
     ];
 }
 

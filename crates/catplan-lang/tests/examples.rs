@@ -1,18 +1,11 @@
-//! The valid example files parse without diagnostics, and print back stably.
+//! The valid example files (the repository's `examples/` and this crate's `tests/examples/`)
+//! parse and elaborate without diagnostics, and print back stably.
 
-use catplan_lang::{parse, print, render_all, FileId, SourceMap};
+mod common;
+
+use catplan_lang::{load, parse, print, render_all, FileId, SourceMap};
+use common::example_files;
 use std::path::PathBuf;
-
-fn example_files() -> Vec<PathBuf> {
-    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/examples");
-    let mut files: Vec<PathBuf> = std::fs::read_dir(dir)
-        .expect("tests/examples exists")
-        .map(|e| e.expect("readable entry").path())
-        .filter(|p| p.extension().is_some_and(|e| e == "cat"))
-        .collect();
-    files.sort();
-    files
-}
 
 fn check_clean(path: &PathBuf) -> catplan_lang::ast::File {
     let src = std::fs::read_to_string(path).expect("readable example");
@@ -39,5 +32,19 @@ fn examples_print_stably() {
         let (again, diags) = parse(FileId(0), &printed);
         assert!(diags.is_empty(), "{}:\n{printed}\n{diags:?}", path.display());
         assert_eq!(print(&again), printed, "{}", path.display());
+    }
+}
+
+#[test]
+fn examples_elaborate_cleanly() {
+    for path in &example_files() {
+        let loaded = load(path).expect("readable example");
+        assert!(loaded.diagnostics.is_empty(), "{}", render_all(&loaded.sources, &loaded.diagnostics));
+        assert!(!loaded.module.items.is_empty(), "{} declares nothing", path.display());
+        // Every example with a problem has its instance, rules and a goal.
+        for p in &loaded.module.problems {
+            assert!(loaded.module.instance(&p.init).is_some());
+            assert!(p.rules.iter().all(|r| loaded.module.rule(r).is_some()));
+        }
     }
 }

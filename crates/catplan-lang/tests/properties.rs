@@ -1,8 +1,10 @@
 //! Property tests: printing then parsing gives back the same text, and no input, however
-//! broken, makes the lexer, parser or renderer panic.
+//! broken, makes the lexer, parser, elaborator or renderer panic.
+
+mod common;
 
 use catplan_lang::ast::*;
-use catplan_lang::{parse, print, render, FileId, SourceMap, Span};
+use catplan_lang::{elaborate_file, parse, print, render, FileId, SourceMap, Span};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
 
@@ -204,6 +206,13 @@ proptest! {
     #![proptest_config(Config { cases: 512, ..Config::default() })]
 
     #[test]
+    fn generated_files_elaborate_without_panics(ast in file()) {
+        let mut sources = SourceMap::new();
+        let file = sources.add("gen.cat", print(&ast));
+        let _ = elaborate_file(&mut sources, file, &ast);
+    }
+
+    #[test]
     fn print_parse_print_is_stable(ast in file()) {
         let printed = print(&ast);
         let (reparsed, diags) = parse(FileId(0), &printed);
@@ -215,10 +224,7 @@ proptest! {
 // --- Broken inputs --------------------------------------------------------------------------
 
 fn example_sources() -> Vec<String> {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/examples");
-    let mut paths: Vec<_> = std::fs::read_dir(dir).unwrap().map(|e| e.unwrap().path()).collect();
-    paths.sort();
-    paths.iter().map(|p| std::fs::read_to_string(p).unwrap()).collect()
+    common::example_files().iter().map(|p| std::fs::read_to_string(p).unwrap()).collect()
 }
 
 /// One edit of a byte string.
@@ -339,6 +345,31 @@ fn check_robust(src: &str) -> Result<(), TestCaseError> {
         prop_assert!(in_bounds(item.span()), "bad item span {:?}", item.span());
     }
     let _ = print(&ast);
+    // Elaboration too: whatever it reports points into the file (or a file it imported).
+    let (module, diags) = elaborate_file(&mut sources, file, &ast);
+    for d in &diags {
+        if d.primary.span.file == file {
+            prop_assert!(in_bounds(d.primary.span), "bad primary span in {d:?}");
+        }
+        for l in d.secondary.iter().filter(|l| l.span.file == file) {
+            prop_assert!(in_bounds(l.span), "bad secondary span in {d:?}");
+        }
+        let text = render(&sources, d);
+        prop_assert!(text.starts_with("error[") || text.starts_with("warning["));
+    }
+    // What elaborated is usable: instances are valid C-sets and write back; rules compile,
+    // match and rewrite.
+    for i in &module.instances {
+        prop_assert!(i.cset.validate().is_ok(), "invalid instance {}", i.name);
+        let _ = catplan_lang::instance_text(&i.name, &i.schema, &i.cset);
+        let _ = catplan_lang::element_names(&i.cset);
+        for r in module.rules.iter().filter(|r| r.schema == i.schema) {
+            for m in r.rule.compile().matches(&i.cset, 2) {
+                let _ = r.rule.rewrite(&i.cset, &m);
+            }
+            let _ = catplan_lang::names::pattern_names(&r.rule.lhs);
+        }
+    }
     Ok(())
 }
 

@@ -1,0 +1,22 @@
+//! Elaboration: from the AST of a `.cat` file (and the files it imports) to `catplan-core`
+//! values: schemas, labelled C-sets, DPO rules and problems, with every mistake reported as
+//! a [`Diagnostic`](crate::Diagnostic) at its source.
+//!
+//! One concept a file: [`module`] (the result, the loader and the order of work), `schema`,
+//! `presentation` (bodies to presentations, path insertion, `@label` pins), `instance`,
+//! `rule`, `expr` (guards and computed values) and `problem`.
+
+mod condition;
+mod context;
+mod expr;
+mod instance;
+pub mod module;
+mod presentation;
+mod problem;
+mod rule;
+mod schema;
+
+pub use module::{
+    elaborate_file, load, load_source, ForbidDecl, InstanceDef, ItemInfo, ItemKind, Loaded, Module, Pattern, Pin,
+    ProblemDecl, RuleDef, SchemaDef,
+};

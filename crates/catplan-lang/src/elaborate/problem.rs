@@ -1,0 +1,133 @@
+//! Problems: `problem NAME : Schema { init, rules, goal, forbid, avoid }` to a
+//! [`ProblemDecl`]: the names of the items it uses, checked, and its patterns elaborated, with
+//! each `@label` a generator pinned to the initial element of that label.
+
+use super::condition;
+use super::context::Cx;
+use super::module::{schema_ref, ForbidDecl, ItemKind, Items, Module, Pattern, Pin, ProblemDecl};
+use super::presentation::{Block, Built, Labels, Scope};
+use crate::ast::{self, BlockKind};
+use crate::diagnostic::{codes, Diagnostic};
+use catplan_core::Elaborated;
+
+/// Elaborates one problem; `None` if anything was reported.
+pub(crate) fn elaborate(cx: &mut Cx<'_>, items: &Items<'_>, module: &Module, p: &ast::Problem) -> Option<ProblemDecl> {
+    let sdef = schema_ref(cx, items, module, p.schema.as_ref())?;
+    let mut ok = true;
+    let init_ident = p.init()?;
+    let init = match module.instance(&init_ident.text) {
+        Some(i) if i.schema == sdef.name => Some(i),
+        Some(i) => {
+            cx.report(mismatch(init_ident.span, "instance", &init_ident.text, &i.schema, &sdef.name, &p.name.text));
+            None
+        }
+        None => {
+            items.report_unknown(cx, init_ident, ItemKind::Instance, codes::UNKNOWN_INSTANCE);
+            None
+        }
+    };
+    let mut rules = Vec::new();
+    for name in p.rules() {
+        match module.rule(&name.text) {
+            Some(r) if r.schema == sdef.name => rules.push(name.text.clone()),
+            Some(r) => {
+                cx.report(mismatch(name.span, "rule", &name.text, &r.schema, &sdef.name, &p.name.text));
+                ok = false;
+            }
+            None => {
+                items.report_unknown(cx, name, ItemKind::Rule, codes::UNKNOWN_RULE);
+                ok = false;
+            }
+        }
+    }
+    let init = init?;
+    let goal = p.goal()?;
+    let forbids: Vec<&ast::Block> = p.blocks(BlockKind::Forbid).collect();
+    let avoids: Vec<&ast::Block> = p.blocks(BlockKind::Avoid).collect();
+    let mut blocks = vec![Block::new("goal", vec![0])];
+    for f in 0..forbids.len() {
+        blocks.push(Block {
+            note: Some("a `forbid` block extends the goal; each is a condition of its own".into()),
+            ..Block::new("forbid", vec![0, 1 + f])
+        });
+    }
+    let first_avoid = blocks.len();
+    for a in 0..avoids.len() {
+        blocks.push(Block {
+            note: Some("an `avoid` block is a pattern of its own; it cannot name the goal's generators".into()),
+            ..Block::new("avoid", vec![first_avoid + a])
+        });
+    }
+    let mut scope = Scope::new(&sdef.name, &sdef.schema, blocks, Vec::new());
+    scope.quiet = items.incomplete.contains(&sdef.name);
+    scope.labels = Some(Labels { instance: &init.name, cset: &init.cset });
+    let all: Vec<(usize, &ast::Block)> = std::iter::once((0, goal))
+        .chain(forbids.iter().enumerate().map(|(i, b)| (1 + i, *b)))
+        .chain(avoids.iter().enumerate().map(|(i, b)| (first_avoid + i, *b)))
+        .collect();
+    for &(b, block) in &all {
+        scope.declare(cx, b, &block.body);
+    }
+    for &(b, block) in &all {
+        scope.equations(cx, b, &block.body);
+    }
+    let goal_elab = scope.elaborate(cx, &[0]);
+    if scope.failed || !ok {
+        return None;
+    }
+    let (g, gb) = goal_elab?;
+    let goal = pattern(&scope, &g, &gb);
+    let mut forbid = Vec::new();
+    for (f, block) in forbids.iter().enumerate() {
+        let (n, nb) = scope.elaborate(cx, &[0, 1 + f])?;
+        let own: Vec<usize> =
+            nb.gens.iter().enumerate().filter(|(_, &x)| scope.gens[x].block == 1 + f).map(|(j, _)| j).collect();
+        let (patterns, truncated) = condition::variants(&sdef.schema, &g, gb.gens.len(), &n, &nb, &own);
+        if truncated {
+            cx.report(super::rule::too_large(block.keyword_span));
+        }
+        for (q, map) in patterns {
+            forbid.push(ForbidDecl { pattern: pattern(&scope, &q, &nb), map });
+        }
+    }
+    let mut avoid = Vec::new();
+    for a in 0..avoids.len() {
+        let (n, nb) = scope.elaborate(cx, &[first_avoid + a])?;
+        avoid.push(pattern(&scope, &n, &nb));
+    }
+    Some(ProblemDecl {
+        name: p.name.text.clone(),
+        schema: sdef.name.clone(),
+        init: init.name.clone(),
+        rules,
+        goal,
+        forbid,
+        avoid,
+        span: p.name.span,
+    })
+}
+
+/// The elaborated pattern with a pin per `@label` generator.
+fn pattern(scope: &Scope<'_>, e: &Elaborated, b: &Built) -> Pattern {
+    let pins: Vec<Pin> = b
+        .gens
+        .iter()
+        .enumerate()
+        .filter_map(|(local, &g)| {
+            let label = scope.gens[g].pin.clone()?;
+            let (ob, part) = e.generators[local];
+            Some((ob, part, label))
+        })
+        .collect();
+    Pattern { cset: e.cset.clone(), pins }
+}
+
+fn mismatch(span: crate::span::Span, kind: &str, name: &str, has: &str, want: &str, problem: &str) -> Diagnostic {
+    Diagnostic::error(
+        codes::SCHEMA_MISMATCH,
+        format!("{kind} `{name}` is over schema `{has}`, but problem `{problem}` is over `{want}`"),
+        span,
+        format!("over `{has}`"),
+    )
+    .with_note("a problem's initial state and rules are all typed by the problem's schema")
+}

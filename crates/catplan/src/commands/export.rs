@@ -1,0 +1,125 @@
+//! `catplan export FILE ITEM --to json|dot|ntriples|turtle [-o OUT]`: Catlab JSON of a schema,
+//! an instance, a rule (AlgebraicRewriting's `L`, `K`, `R`, `l`, `r`, plus `nacs`) or a problem
+//! (its schema, initial state, rules and goal); Graphviz DOT of a schema, a state (its category
+//! of elements) or a rule; RDF of a state's category of elements or of a schema's vocabulary.
+
+use super::{input_error, load_cat, no_such_item};
+use crate::cli::{ExportArgs, ExportFormat};
+use crate::failure::Failure;
+use crate::format::{dot, rdf};
+use crate::output::emit;
+use catplan_io::{acset_to_json, morphism_to_json, schema_to_json};
+use catplan_lang::{ItemKind, Module, RuleDef};
+use serde_json::{json, Value as Json};
+
+pub fn run(a: &ExportArgs) -> Result<(), Failure> {
+    let loaded = load_cat(&a.file, a.json)?;
+    let m = &loaded.module;
+    let Some(info) = m.item(&a.item) else {
+        return Err(no_such_item(a.json, &a.file, m, &a.item, None));
+    };
+    let unsupported = |what: &str| {
+        input_error(
+            a.json,
+            format!(
+                "{}: `{}` is {} {}; {what}",
+                a.file,
+                a.item,
+                super::article(info.kind.keyword()),
+                info.kind.keyword()
+            ),
+        )
+    };
+    let text = match (a.to, info.kind) {
+        (ExportFormat::Json, kind) => format!("{}\n", to_json(m, &a.item, kind)),
+        (ExportFormat::Dot, ItemKind::Schema) => {
+            let d = m.schema(&a.item).expect("listed");
+            dot::schema(&d.name, &d.schema)
+        }
+        (ExportFormat::Dot, ItemKind::Instance) => {
+            let d = m.instance(&a.item).expect("listed");
+            dot::state(&d.name, &d.cset)
+        }
+        (ExportFormat::Dot, ItemKind::Rule) => {
+            let r = &m.rule(&a.item).expect("listed").rule;
+            dot::rule(&a.item, &r.lhs, &r.glue, &r.rhs)
+        }
+        (ExportFormat::Dot, ItemKind::Problem) => {
+            return Err(unsupported("DOT shows schemas, instances and rules (export its `init` instance)"))
+        }
+        (ExportFormat::Ntriples | ExportFormat::Turtle, ItemKind::Instance) => {
+            let d = m.instance(&a.item).expect("listed");
+            if a.to == ExportFormat::Ntriples {
+                rdf::instance_ntriples(&d.name, &d.schema, &d.cset)
+            } else {
+                rdf::instance_turtle(&d.name, &d.schema, &d.cset)
+            }
+        }
+        (ExportFormat::Ntriples | ExportFormat::Turtle, ItemKind::Schema) => {
+            let d = m.schema(&a.item).expect("listed");
+            if a.to == ExportFormat::Ntriples {
+                rdf::schema_ntriples(&d.name, &d.schema)
+            } else {
+                rdf::schema_turtle(&d.name, &d.schema)
+            }
+        }
+        (ExportFormat::Ntriples | ExportFormat::Turtle, _) => {
+            return Err(unsupported("RDF is written for instances (their category of elements) and schemas"))
+        }
+    };
+    if a.json {
+        if let Some(path) = &a.output {
+            emit(Some(path), &text)?;
+        }
+        let content = match a.to {
+            ExportFormat::Json => serde_json::from_str(&text).unwrap_or(Json::Null),
+            _ => json!(text),
+        };
+        let v = json!({
+            "status": "ok",
+            "item": a.item,
+            "kind": info.kind.keyword(),
+            "format": format!("{:?}", a.to).to_lowercase(),
+            "written": a.output,
+            "content": if a.output.is_some() { Json::Null } else { content },
+        });
+        return emit(None, &format!("{v}\n"));
+    }
+    emit(a.output.as_deref(), &text)
+}
+
+fn to_json(m: &Module, name: &str, kind: ItemKind) -> Json {
+    match kind {
+        ItemKind::Schema => schema_to_json(&m.schema(name).expect("listed").schema),
+        ItemKind::Instance => acset_to_json(&m.instance(name).expect("listed").cset),
+        ItemKind::Rule => rule_json(m.rule(name).expect("listed")),
+        ItemKind::Problem => {
+            let p = m.problem(name).expect("listed");
+            let rules: serde_json::Map<String, Json> =
+                p.rules.iter().filter_map(|r| m.rule(r).map(|d| (r.clone(), rule_json(d)))).collect();
+            let s = p.goal.cset.schema();
+            json!({
+                "schema": m.schema(&p.schema).map(|d| schema_to_json(&d.schema)),
+                "init": m.instance(&p.init).map(|d| acset_to_json(&d.cset)),
+                "rules": rules,
+                "goal": acset_to_json(&p.goal.cset),
+                "pins": p.goal.pins.iter().map(|(o, part, l)| json!({"ob": s.ob_name(*o), "part": part + 1, "label": l})).collect::<Vec<_>>(),
+                "forbid": p.forbid.iter().map(|f| json!({"F": acset_to_json(&f.pattern.cset), "map": morphism_to_json(&p.goal.cset, &f.map)})).collect::<Vec<_>>(),
+                "avoid": p.avoid.iter().map(|a| acset_to_json(&a.cset)).collect::<Vec<_>>(),
+            })
+        }
+    }
+}
+
+/// AlgebraicRewriting's rule JSON: `L`, `K`, `R`, `l : K -> L`, `r : K -> R`, and `nacs`.
+fn rule_json(d: &RuleDef) -> Json {
+    let r = &d.rule;
+    json!({
+        "L": acset_to_json(&r.lhs),
+        "K": acset_to_json(&r.glue),
+        "R": acset_to_json(&r.rhs),
+        "l": morphism_to_json(&r.glue, &r.l),
+        "r": morphism_to_json(&r.glue, &r.r),
+        "nacs": r.nacs.iter().map(|n| json!({"N": acset_to_json(&n.n), "map": morphism_to_json(&r.lhs, &n.map)})).collect::<Vec<_>>(),
+    })
+}
