@@ -38,6 +38,21 @@ pub enum Command {
         after_help = "Examples:\n  catplan export examples/kitchen/kitchen.cat start --to turtle\n  catplan export examples/kitchen/kitchen.cat Kitchen --to dot -o kitchen.dot"
     )]
     Export(ExportArgs),
+    /// Plan: search for a sequence of rule applications from the initial state to the goal.
+    #[command(after_help = "Examples:
+  catplan plan examples/kitchen/kitchen.cat
+  catplan plan examples/hanoi/hanoi.cat --search astar --heuristic hmax --json
+  catplan plan examples/blocksworld/blocksworld.cat --search gbfs --heuristic hff --max-time 10 --plan-out plan.txt
+
+Searches: bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs (the authors' depth-first baseline).
+Heuristics: blind, goalcount, hmax, hadd, hff. Optimal: bfs (unit costs), ucs, astar with blind or hmax.
+Exit codes: 0 solved, 1 bad input, 3 unsolvable or a limit was reached (the statistics say which).")]
+    Plan(PlanArgs),
+    /// Replay a plan (one step a line, as `catplan plan` prints it) and check every step and the goal.
+    #[command(
+        after_help = "Example:\n  catplan plan examples/kitchen/kitchen.cat --plan-out plan.txt\n  catplan validate examples/kitchen/kitchen.cat --problem serve --plan plan.txt"
+    )]
+    Validate(ValidateArgs),
     /// Find homomorphisms between two C-sets given as Catlab JSON.
     #[command(
         after_help = "Examples:\n  catplan hom --schema graph.json path3.json path4.json\n  catplan hom --schema graph.json --monic --count pattern.json world.json"
@@ -48,6 +63,68 @@ pub enum Command {
         after_help = "Examples:\n  catplan rewrite --schema graph.json --rule rule.json state.json\n  catplan rewrite --schema graph.json --rule rule.json state.json --match m.json"
     )]
     Rewrite(RewriteArgs),
+}
+
+/// Options of `catplan plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// The `.cat` file holding the problem.
+    pub file: String,
+    /// The problem to solve (may be left out when the file has one).
+    #[arg(long)]
+    pub problem: Option<String>,
+    /// The search algorithm.
+    #[arg(long, default_value = "astar", value_parser = ["bfs", "ucs", "astar", "gbfs", "lazy-gbfs", "wastar", "dfs"])]
+    pub search: String,
+    /// The heuristic.
+    #[arg(long, default_value = "hmax", value_parser = ["blind", "goalcount", "hmax", "hadd", "hff"])]
+    pub heuristic: String,
+    /// The weight of weighted A*.
+    #[arg(long, default_value_t = 2.0)]
+    pub weight: f64,
+    /// The depth bound of the depth-first baseline.
+    #[arg(long, default_value_t = 20)]
+    pub depth_bound: u32,
+    /// Do not use preferred operators from the relaxed plan in the greedy searches.
+    #[arg(long)]
+    pub no_preferred: bool,
+    /// Do not identify states up to isomorphism (compare exact ids instead).
+    #[arg(long)]
+    pub no_iso: bool,
+    /// Stop after this many seconds.
+    #[arg(long)]
+    pub max_time: Option<f64>,
+    /// Stop after storing this many states.
+    #[arg(long)]
+    pub max_states: Option<u64>,
+    /// Stop when the process uses more than this many megabytes.
+    #[arg(long)]
+    pub max_memory: Option<u64>,
+    /// Write the plan to this file (one step a line), atomically.
+    #[arg(long)]
+    pub plan_out: Option<String>,
+    /// Print each intermediate state.
+    #[arg(long)]
+    pub show_states: bool,
+    /// Print JSON: status, cost, steps, statistics.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options of `catplan validate`.
+#[derive(Args, Debug)]
+pub struct ValidateArgs {
+    /// The `.cat` file holding the problem.
+    pub file: String,
+    /// The problem (may be left out when the file has one).
+    #[arg(long)]
+    pub problem: Option<String>,
+    /// The plan file: one step a line, `move(loaf=bread, from=counter, to=stool)`.
+    #[arg(long)]
+    pub plan: String,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Options of `catplan hom`.

@@ -1,4 +1,4 @@
-//! The walkthrough in `examples/kitchen/WALKTHROUGH.md` is true: every `$ catplan ...` line of
+//! The walkthrough in `README.md` is true: every `$ catplan ...` line of
 //! its `console` blocks is run (in order, from a copy of the repository's layout, so that
 //! `-o after.cat` lands in a scratch directory) and must print exactly the lines that follow it.
 
@@ -33,7 +33,7 @@ fn steps(doc: &str) -> Vec<(String, String)> {
 
 #[test]
 fn walkthrough_prints_what_it_says() {
-    let doc = std::fs::read_to_string(repo().join("examples/kitchen/WALKTHROUGH.md")).unwrap();
+    let doc = std::fs::read_to_string(repo().join("README.md")).unwrap();
     let steps = steps(&doc);
     assert!(steps.len() >= 7, "the walkthrough lost its commands: {steps:?}");
     let dir = std::env::temp_dir().join(format!("catplan-walkthrough-{}", std::process::id()));

@@ -6,8 +6,10 @@ mod check;
 mod export;
 mod hom;
 mod matching;
+pub(crate) mod plan;
 mod rewrite;
 mod show;
+mod validate;
 
 use crate::cli::{Cli, Command};
 use crate::failure::Failure;
@@ -26,6 +28,8 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Match(a) => matching::run(&a),
         Command::Apply(a) => apply::run(&a),
         Command::Export(a) => export::run(&a),
+        Command::Plan(a) => plan::run(&a),
+        Command::Validate(a) => validate::run(&a),
         Command::Hom(a) => hom::run(&a),
         Command::Rewrite(a) => rewrite::run(&a),
     }

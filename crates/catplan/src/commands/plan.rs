@@ -1,0 +1,181 @@
+//! `catplan plan`: search a `.cat` problem for a plan and print it with its statistics.
+
+use super::{input_error, load_cat, no_such_item};
+use crate::cli::PlanArgs;
+use crate::failure::Failure;
+use crate::output::emit;
+use catplan_lang::{ItemKind, Loaded, Module, ProblemDecl};
+use catplan_plan::{Dedupe, Forbid, Goal, Limits, Pin, Problem, SearchConfig, SearchResult, Status};
+use serde_json::json;
+use std::io::IsTerminal;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+use std::time::Duration;
+
+pub fn run(a: &PlanArgs) -> Result<(), Failure> {
+    let loaded = load_cat(&a.file, a.json)?;
+    let decl = find_problem(&loaded, &a.file, a.problem.as_deref(), a.json)?;
+    let problem = to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    let config = search_config(a)?;
+    let result = search(&problem, &config).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    report(a, &problem, &result)
+}
+
+/// The problem named on the command line, or the file's only one.
+pub(crate) fn find_problem<'a>(
+    loaded: &'a Loaded,
+    file: &str,
+    name: Option<&str>,
+    json: bool,
+) -> Result<&'a ProblemDecl, Failure> {
+    let m = &loaded.module;
+    match name {
+        Some(n) => m.problem(n).ok_or_else(|| no_such_item(json, file, m, n, Some(ItemKind::Problem))),
+        None => match m.problems.as_slice() {
+            [only] => Ok(only),
+            [] => Err(input_error(json, format!("{file}: has no problem to solve"))),
+            many => {
+                let names: Vec<&str> = many.iter().map(|p| p.name.as_str()).collect();
+                Err(input_error(
+                    json,
+                    format!("{file}: has {} problems; choose one with --problem ({})", many.len(), names.join(", ")),
+                ))
+            }
+        },
+    }
+}
+
+/// Assembles the planner's problem from an elaborated `.cat` problem.
+pub(crate) fn to_plan_problem(module: &Module, decl: &ProblemDecl) -> Result<Problem, String> {
+    let schema = module.schema(&decl.schema).ok_or_else(|| format!("unknown schema `{}`", decl.schema))?.schema.clone();
+    let init = module.instance(&decl.init).ok_or_else(|| format!("unknown instance `{}`", decl.init))?.cset.clone();
+    if !decl.avoid.is_empty() {
+        return Err(format!(
+            "problem `{}`: `avoid` blocks are not supported by the planner yet (use `forbid` for the final state)",
+            decl.name
+        ));
+    }
+    let defs = decl
+        .rules
+        .iter()
+        .map(|r| module.rule(r).ok_or_else(|| format!("unknown rule `{r}`")))
+        .collect::<Result<Vec<_>, _>>()?;
+    let pins = |ps: &[catplan_lang::Pin]| {
+        ps.iter().map(|(ob, part, label)| Pin { ob: *ob, part: *part, label: label.clone() }).collect()
+    };
+    let goal = Goal {
+        pattern: decl.goal.cset.clone(),
+        pins: pins(&decl.goal.pins),
+        forbid: decl
+            .forbid
+            .iter()
+            .map(|f| Forbid { pattern: f.pattern.cset.clone(), map: f.map.clone(), pins: pins(&f.pattern.pins) })
+            .collect(),
+    };
+    let mut problem =
+        Problem::new(schema, init, defs.iter().map(|d| d.rule.clone()).collect(), goal).map_err(|e| e.to_string())?;
+    for (i, d) in defs.iter().enumerate() {
+        problem = problem.with_generator_order(i, d.generator_order()).map_err(|e| e.to_string())?;
+    }
+    Ok(problem)
+}
+
+/// The search configuration the options ask for.
+fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
+    let algorithm = a.search.parse().map_err(Failure::Input)?;
+    let heuristic = a.heuristic.parse().map_err(Failure::Input)?;
+    let mut c = SearchConfig::new(algorithm, heuristic);
+    c.weight = a.weight;
+    c.depth_bound = a.depth_bound;
+    c.preferred_operators = !a.no_preferred;
+    c.dedupe = if a.no_iso { Dedupe::Exact } else { Dedupe::Isomorphism };
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
+    // Ctrl-C asks the search to stop; it then returns its statistics like any other limit.
+    let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
+    c.limits = Limits {
+        max_time: a.max_time.map(Duration::from_secs_f64),
+        max_states: a.max_states,
+        max_memory_mb: a.max_memory,
+        cancel: Some(cancel),
+    };
+    Ok(c)
+}
+
+/// Runs the search, with a progress line on stderr when it is a terminal.
+pub(crate) fn search(problem: &Problem, config: &SearchConfig) -> Result<SearchResult, catplan_plan::PlanError> {
+    if !std::io::stderr().is_terminal() {
+        return catplan_plan::plan(problem, config);
+    }
+    let result = catplan_plan::plan_with_progress(problem, config, &mut |p| {
+        eprint!(
+            "\r{:.1}s: expanded {}, generated {}, stored {}, open {}, g {} h {}   ",
+            p.elapsed_secs, p.expanded, p.generated, p.stored, p.open, p.g, p.h
+        );
+    });
+    eprint!("\r\x1b[K");
+    result
+}
+
+/// Prints the plan (stdout) and a summary (stderr), or the JSON result; writes `--plan-out`.
+fn report(a: &PlanArgs, problem: &Problem, r: &SearchResult) -> Result<(), Failure> {
+    let plan = r.plan();
+    if let (Some(path), Some(plan)) = (&a.plan_out, &plan) {
+        emit(Some(path), &plan_text(plan))?;
+    }
+    if a.json {
+        let mut v = serde_json::to_value(r).map_err(|e| Failure::Input(e.to_string()))?;
+        v["search"] = json!({"algorithm": a.search, "heuristic": a.heuristic});
+        emit(None, &format!("{v}\n"))?;
+    } else {
+        if let Some(plan) = &plan {
+            emit(None, &plan_text(plan))?;
+            if a.show_states {
+                show_states(problem, plan)?;
+            }
+        }
+        eprintln!("{}", summary(a, r));
+    }
+    match r.status {
+        Status::Solved => Ok(()),
+        _ => Err(Failure::Reported(3)),
+    }
+}
+
+/// One step a line.
+pub(crate) fn plan_text(plan: &catplan_plan::Plan) -> String {
+    plan.steps.iter().map(|s| format!("{s}\n")).collect()
+}
+
+/// The one-paragraph account of how the search went.
+fn summary(a: &PlanArgs, r: &SearchResult) -> String {
+    let s = &r.stats;
+    let head = match r.status {
+        Status::Solved => {
+            let n = r.steps.len();
+            format!("solved: cost {}, {n} step{}", r.cost.unwrap_or(0.0), if n == 1 { "" } else { "s" })
+        }
+        Status::Unsolvable => "unsolvable: the reachable states are exhausted and none satisfies the goal".into(),
+        Status::Limit => format!(
+            "stopped: the {} limit was reached before a plan was found",
+            r.limit.map_or("search".to_string(), |l| format!("{l:?}").to_lowercase())
+        ),
+    };
+    format!(
+        "{head}\n{} / {}: expanded {}, generated {}, stored {}, duplicates pruned {} ({} up to isomorphism), {:.0} states/s, peak memory {:.1} MB, {:.3} s",
+        a.search, a.heuristic, s.expanded, s.generated, s.stored, s.duplicates, s.iso_duplicates, s.states_per_second, s.peak_memory_mb, s.time_secs
+    )
+}
+
+/// Prints the state after each step (`--show-states`).
+fn show_states(problem: &Problem, plan: &catplan_plan::Plan) -> Result<(), Failure> {
+    let v = catplan_plan::validate(problem, &plan.steps)
+        .map_err(|e| Failure::Input(format!("internal: the plan does not replay: {e}")))?;
+    let mut out = String::new();
+    for (i, x) in v.states.iter().enumerate() {
+        let title = if i == 0 { "initial state".to_string() } else { format!("after step {i}: {}", plan.steps[i - 1]) };
+        out.push_str(&format!("\n# {title}\n"));
+        out.push_str(&crate::format::tables(x, &catplan_lang::element_names(x), "  "));
+    }
+    emit(None, &out)
+}
