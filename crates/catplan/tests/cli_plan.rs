@@ -80,7 +80,7 @@ fn unreachable_goals_and_limits_exit_3_with_statistics() {
         catplan(&["plan", "crates/catplan/tests/fixtures/no_stool.cat", "--problem", "unreachable", "--search", "bfs"]);
     assert_eq!(code, 3);
     assert!(err.starts_with("unsolvable"), "{err}");
-    assert!(err.contains("stored 2"), "the two positions of the loaf were explored: {err}");
+    assert!(err.contains("stored 4"), "the four positions of the loaf were explored: {err}");
     let (code, out, _) =
         catplan(&["plan", "examples/hanoi/hanoi.cat", "--search", "bfs", "--max-states", "3", "--json"]);
     assert_eq!(code, 3);
@@ -99,4 +99,24 @@ fn bad_command_lines_and_files() {
     let (code, _, err) = catplan(&["plan", "no/such.cat"]);
     assert_eq!(code, 1);
     assert!(err.contains("no/such.cat"), "{err}");
+}
+
+#[test]
+fn ctrl_c_stops_the_search_with_its_statistics() {
+    // The depth-first baseline on an unreachable goal runs (3^40 paths) until interrupted.
+    let child = Command::new(env!("CARGO_BIN_EXE_catplan"))
+        .current_dir(ROOT)
+        .args(["plan", "crates/catplan/tests/fixtures/no_stool.cat", "--problem", "unreachable"])
+        .args(["--search", "dfs", "--depth-bound", "40", "--json"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(700));
+    let status = Command::new("kill").args(["-INT", &child.id().to_string()]).status().unwrap();
+    assert!(status.success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(3));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!((v["status"].as_str(), v["limit"].as_str()), (Some("limit"), Some("cancelled")));
+    assert!(v["stats"]["expanded"].as_u64().unwrap() > 0);
 }
