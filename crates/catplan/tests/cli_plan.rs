@@ -24,10 +24,11 @@ fn kitchen_plan_is_the_papers_one_step() {
 
 #[test]
 fn optimal_searches_agree_on_the_optimal_costs() {
-    // Kitchen 1, two-level kitchen 2, Sussman anomaly 6, Hanoi with 3 discs 7 (2^3 - 1).
+    // Kitchen 1, the table kitchen 1 (carry the plate, everything on it comes along), Sussman
+    // anomaly 6, Hanoi with 3 discs 7 (2^3 - 1).
     for (file, cost) in [
         ("examples/kitchen/kitchen.cat", 1),
-        ("examples/kitchen/kitchen_table.cat", 2),
+        ("examples/kitchen/kitchen_table.cat", 1),
         ("examples/blocksworld/blocksworld.cat", 6),
         ("examples/hanoi/hanoi.cat", 7),
     ] {
