@@ -6,6 +6,9 @@ use crate::error::MorphismError;
 use crate::schema::{AttrTypeId, ObId};
 use crate::value::Value;
 
+/// The parts `(ob, part)` and attribute variables `(type, var)` a map hits.
+pub type Image = (Vec<(ObId, Part)>, Vec<(AttrTypeId, u32)>);
+
 /// A map of C-sets `dom -> codom`, given by its components (0-based part ids).
 ///
 /// `components[ob][x]` is the image of part `x` of `ob`; `var_components[t][i]` is what the
@@ -31,6 +34,30 @@ impl Morphism {
     /// The image of a part.
     pub fn at(&self, ob: ObId, x: Part) -> Part {
         self.components[ob.idx()][x as usize]
+    }
+
+    /// The parts and attribute variables of the codomain that this map hits, each once, in
+    /// order: what an extension search along this map must fix (a NAC, a forbidden pattern).
+    pub fn image(&self) -> Image {
+        let mut parts = Vec::new();
+        for (o, c) in self.components.iter().enumerate() {
+            let mut v = c.clone();
+            v.sort_unstable();
+            v.dedup();
+            parts.extend(v.into_iter().map(|x| (ObId(o as u32), x)));
+        }
+        let mut vars = Vec::new();
+        for (t, c) in self.var_components.iter().enumerate() {
+            for v in c {
+                if let Value::Var(i) = v {
+                    let key = (AttrTypeId(t as u32), *i);
+                    if !vars.contains(&key) {
+                        vars.push(key);
+                    }
+                }
+            }
+        }
+        (parts, vars)
     }
 
     /// What a value of type `t` in the domain becomes in the codomain.

@@ -351,26 +351,7 @@ impl Rule {
             .nacs
             .iter()
             .map(|nac| {
-                let s = self.lhs.schema();
-                let bound: Vec<(ObId, Part)> = s
-                    .obs()
-                    .flat_map(|o| {
-                        let mut v: Vec<Part> = nac.map.components[o.idx()].clone();
-                        v.sort_unstable();
-                        v.dedup();
-                        v.into_iter().map(move |x| (o, x))
-                    })
-                    .collect();
-                let mut bound_vars = Vec::new();
-                for t in s.attrtypes() {
-                    for v in &nac.map.var_components[t.idx()] {
-                        if let Value::Var(i) = v {
-                            if !bound_vars.contains(&(t, *i)) {
-                                bound_vars.push((t, *i));
-                            }
-                        }
-                    }
-                }
+                let (bound, bound_vars) = nac.map.image();
                 let opts = HomOptions { monic: nac.monic.clone(), ..Default::default() };
                 let plan = SearchPlan::compile_with_vars(&nac.n, &opts, &bound, &bound_vars);
                 NacPlan { plan, bound, bound_vars }

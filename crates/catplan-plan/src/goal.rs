@@ -50,31 +50,12 @@ impl GoalChecker {
         let opts = HomOptions { labels: true, ..HomOptions::monic() };
         let pattern = with_pin_labels(&goal.pattern, &goal.pins);
         let plan = SearchPlan::compile(&pattern, &opts, &[]);
-        let s = goal.pattern.schema().clone();
         let forbids = goal
             .forbid
             .iter()
             .map(|f| {
                 let fp = with_pin_labels(&f.pattern, &f.pins);
-                let bound: Vec<(ObId, Part)> = s
-                    .obs()
-                    .flat_map(|o| {
-                        let mut v = f.map.components[o.idx()].clone();
-                        v.sort_unstable();
-                        v.dedup();
-                        v.into_iter().map(move |x| (o, x))
-                    })
-                    .collect();
-                let mut bound_vars = Vec::new();
-                for t in s.attrtypes() {
-                    for v in &f.map.var_components[t.idx()] {
-                        if let Value::Var(i) = v {
-                            if !bound_vars.contains(&(t, *i)) {
-                                bound_vars.push((t, *i));
-                            }
-                        }
-                    }
-                }
+                let (bound, bound_vars) = f.map.image();
                 let plan = SearchPlan::compile_with_vars(&fp, &opts, &bound, &bound_vars);
                 ForbidPlan { plan, map: f.map.clone(), bound, bound_vars }
             })
