@@ -33,9 +33,10 @@ pub enum Command {
         after_help = "Examples:\n  catplan apply examples/kitchen/kitchen.cat --rule move --state start\n  catplan apply examples/kitchen/kitchen.cat --rule move --state start -o after.cat"
     )]
     Apply(ApplyArgs),
-    /// Export an item as Catlab JSON, Graphviz DOT, or RDF (N-Triples, Turtle).
+    /// Export an item as Catlab JSON, Graphviz DOT, an SVG or PNG picture, or RDF (N-Triples,
+    /// Turtle).
     #[command(
-        after_help = "Examples:\n  catplan export examples/kitchen/kitchen.cat start --to turtle\n  catplan export examples/kitchen/kitchen.cat Kitchen --to dot -o kitchen.dot"
+        after_help = "Examples:\n  catplan export examples/kitchen/kitchen.cat start --to turtle\n  catplan export examples/kitchen/kitchen.cat Kitchen --to dot -o kitchen.dot\n  catplan export examples/kitchen/kitchen.cat move --to svg -o move.svg\n  catplan export examples/kitchen/kitchen.cat start --to png --renderer graphviz -o start.png"
     )]
     Export(ExportArgs),
     /// Plan: search for a sequence of rule applications from the initial state to the goal.
@@ -106,6 +107,9 @@ pub struct PlanArgs {
     /// Print each intermediate state.
     #[arg(long)]
     pub show_states: bool,
+    /// Write an HTML report (problem, plan, states step by step, statistics) to this file.
+    #[arg(long)]
+    pub report: Option<String>,
     /// Print JSON: status, cost, steps, statistics.
     #[arg(long)]
     pub json: bool,
@@ -256,10 +260,24 @@ pub enum ExportFormat {
     Json,
     /// Graphviz DOT: a schema's graph, or a state's category of elements.
     Dot,
+    /// An SVG picture: a schema as an ontology diagram, a state as its category of elements
+    /// (grouped by type), a rule as three panels I <- K -> O.
+    Svg,
+    /// The same picture as PNG (needs rsvg-convert or chromium, or `--renderer graphviz`).
+    Png,
     /// RDF N-Triples of a state's category of elements (or a schema's vocabulary).
     Ntriples,
     /// RDF Turtle, the same triples.
     Turtle,
+}
+
+/// Who draws the pictures of `catplan export --to svg|png`.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Renderer {
+    /// catplan's own layout, no Graphviz needed.
+    Builtin,
+    /// Graphviz's `dot` program (Debian's `graphviz` package).
+    Graphviz,
 }
 
 /// Options of `catplan export`.
@@ -272,6 +290,9 @@ pub struct ExportArgs {
     /// The format.
     #[arg(long = "to", value_enum)]
     pub to: ExportFormat,
+    /// Who draws SVG and PNG pictures: catplan itself, or Graphviz's `dot` (when installed).
+    #[arg(long, value_enum, default_value = "builtin")]
+    pub renderer: Renderer,
     /// Write here (atomically) instead of stdout.
     #[arg(short, long)]
     pub output: Option<String>,

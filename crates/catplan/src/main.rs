@@ -5,6 +5,7 @@ mod commands;
 mod failure;
 mod format;
 mod output;
+mod report;
 
 use clap::Parser;
 use std::process::ExitCode;

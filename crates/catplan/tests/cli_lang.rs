@@ -355,7 +355,7 @@ fn export_formats() {
     let (code, _, err) = catplan(&["export", KITCHEN, "serve", "--to", "ntriples"]);
     assert_eq!(code, 1);
     assert!(err.contains("`serve` is a problem"), "{err}");
-    let (code, _, _) = catplan(&["export", KITCHEN, "start", "--to", "svg"]);
+    let (code, _, _) = catplan(&["export", KITCHEN, "start", "--to", "pdf"]);
     assert_eq!(code, 2);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -121,3 +121,13 @@ fn ctrl_c_stops_the_search_with_its_statistics() {
     assert_eq!((v["status"].as_str(), v["limit"].as_str()), (Some("limit"), Some("cancelled")));
     assert!(v["stats"]["expanded"].as_u64().unwrap() > 0);
 }
+
+#[test]
+fn report_is_one_self_contained_page_with_the_steps() {
+    let page = tmp("kitchen.html");
+    let (code, _, err) = catplan(&["plan", "examples/kitchen/kitchen.cat", "--report", &page]);
+    assert_eq!(code, 0, "{err}");
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("move(loaf=bread, from=counter, to=stool)"));
+    assert!(html.contains("<svg") && !html.contains("<script src") && !html.contains("<link"));
+}

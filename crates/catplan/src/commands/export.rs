@@ -1,12 +1,14 @@
-//! `catplan export FILE ITEM --to json|dot|ntriples|turtle [-o OUT]`: Catlab JSON of a schema,
-//! an instance, a rule (AlgebraicRewriting's `L`, `K`, `R`, `l`, `r`, plus `nacs`) or a problem
-//! (its schema, initial state, rules and goal); Graphviz DOT of a schema, a state (its category
-//! of elements) or a rule; RDF of a state's category of elements or of a schema's vocabulary.
+//! `catplan export FILE ITEM --to json|dot|svg|png|ntriples|turtle [-o OUT]`: Catlab JSON of a
+//! schema, an instance, a rule (AlgebraicRewriting's `L`, `K`, `R`, `l`, `r`, plus `nacs`) or a
+//! problem (its schema, initial state, rules and goal); Graphviz DOT of a schema, a state (its
+//! category of elements) or a rule; SVG and PNG pictures of the same, drawn by catplan itself or
+//! (`--renderer graphviz`) by Graphviz; RDF of a state's category of elements or of a schema's
+//! vocabulary.
 
 use super::{input_error, load_cat, no_such_item};
-use crate::cli::{ExportArgs, ExportFormat};
+use crate::cli::{ExportArgs, ExportFormat, Renderer};
 use crate::failure::Failure;
-use crate::format::{dot, rdf};
+use crate::format::{dot, gv, rdf, svg};
 use crate::output::emit;
 use catplan_io::{acset_to_json, morphism_to_json, schema_to_json};
 use catplan_lang::{ItemKind, Module, RuleDef};
@@ -30,6 +32,13 @@ pub fn run(a: &ExportArgs) -> Result<(), Failure> {
             ),
         )
     };
+    if matches!(a.to, ExportFormat::Svg | ExportFormat::Png) {
+        if info.kind == ItemKind::Problem {
+            return Err(unsupported("pictures show schemas, instances and rules (export its `init` instance)"));
+        }
+        let bytes = picture(m, &a.item, info.kind, a.to, a.renderer).map_err(|e| input_error(a.json, e))?;
+        return write_picture(a, info.kind, bytes);
+    }
     let text = match (a.to, info.kind) {
         (ExportFormat::Json, kind) => format!("{}\n", to_json(m, &a.item, kind)),
         (ExportFormat::Dot, ItemKind::Schema) => {
@@ -66,6 +75,7 @@ pub fn run(a: &ExportArgs) -> Result<(), Failure> {
         (ExportFormat::Ntriples | ExportFormat::Turtle, _) => {
             return Err(unsupported("RDF is written for instances (their category of elements) and schemas"))
         }
+        (ExportFormat::Svg | ExportFormat::Png, _) => unreachable!("pictures are written above"),
     };
     if a.json {
         if let Some(path) = &a.output {
@@ -86,6 +96,79 @@ pub fn run(a: &ExportArgs) -> Result<(), Failure> {
         return emit(None, &format!("{v}\n"));
     }
     emit(a.output.as_deref(), &text)
+}
+
+/// The SVG or PNG picture of a schema, an instance or a rule.
+fn picture(m: &Module, name: &str, kind: ItemKind, to: ExportFormat, renderer: Renderer) -> Result<Vec<u8>, String> {
+    let png = to == ExportFormat::Png;
+    if renderer == Renderer::Graphviz {
+        let dot = match kind {
+            ItemKind::Schema => gv::schema_dot(name, &m.schema(name).expect("listed").schema),
+            ItemKind::Instance => gv::state_dot(name, &m.instance(name).expect("listed").cset),
+            ItemKind::Rule => gv::rule_dot(name, &m.rule(name).expect("listed").rule),
+            ItemKind::Problem => unreachable!("refused by the caller"),
+        };
+        return gv::run_dot(&dot, if png { "png" } else { "svg" });
+    }
+    let pic = match kind {
+        ItemKind::Schema => svg::schema(name, &m.schema(name).expect("listed").schema),
+        ItemKind::Instance => svg::state(name, &m.instance(name).expect("listed").cset),
+        ItemKind::Rule => svg::rule(name, &m.rule(name).expect("listed").rule),
+        ItemKind::Problem => unreachable!("refused by the caller"),
+    };
+    if png {
+        gv::svg_to_png(&pic.svg, pic.width, pic.height)
+    } else {
+        Ok(pic.svg.into_bytes())
+    }
+}
+
+/// Writes a picture to `-o` (atomically) or stdout; with `--json`, reports where it went (an
+/// SVG without `-o` is included as text).
+fn write_picture(a: &ExportArgs, kind: ItemKind, bytes: Vec<u8>) -> Result<(), Failure> {
+    let png = a.to == ExportFormat::Png;
+    if let Some(path) = &a.output {
+        write_bytes_atomic(std::path::Path::new(path), &bytes)
+            .map_err(|e| input_error(a.json, format!("{path}: cannot write: {e}")))?;
+    } else if png && (a.json || std::io::IsTerminal::is_terminal(&std::io::stdout())) {
+        return Err(input_error(a.json, "a PNG is binary: name a file with -o".into()));
+    }
+    if a.json {
+        let content = match (&a.output, png) {
+            (None, false) => json!(String::from_utf8_lossy(&bytes)),
+            _ => Json::Null,
+        };
+        let v = json!({
+            "status": "ok",
+            "item": a.item,
+            "kind": kind.keyword(),
+            "format": if png { "png" } else { "svg" },
+            "renderer": format!("{:?}", a.renderer).to_lowercase(),
+            "bytes": bytes.len(),
+            "written": a.output,
+            "content": content,
+        });
+        return emit(None, &format!("{v}\n"));
+    }
+    if a.output.is_none() {
+        use std::io::Write;
+        let mut out = std::io::stdout().lock();
+        // A closed pipe (`| head`) is not an error.
+        let _ = out.write_all(&bytes).and_then(|_| out.flush());
+    }
+    Ok(())
+}
+
+/// Writes bytes whole: a temporary file beside the target, then a rename.
+fn write_bytes_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
+    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
+    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
+    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
+    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result
 }
 
 fn to_json(m: &Module, name: &str, kind: ItemKind) -> Json {

@@ -18,6 +18,9 @@ pub fn run(a: &PlanArgs) -> Result<(), Failure> {
     let problem = to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
     let config = search_config(a)?;
     let result = search(&problem, &config).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    if let Some(path) = &a.report {
+        emit(Some(path), &crate::report::render_html(&loaded.module, decl, &problem, &result))?;
+    }
     report(a, &problem, &result)
 }
 

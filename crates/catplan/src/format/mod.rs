@@ -1,8 +1,12 @@
 //! Turning catplan's values into text and JSON for people and scripts: diagnostics, tables of
-//! C-sets, schema listings; and the export formats ([`dot`], [`rdf`]).
+//! C-sets, schema listings; and the export formats ([`dot`], [`rdf`], [`svg`] pictures laid out
+//! by [`layout`], and [`gv`] for Graphviz and PNG).
 
 pub mod dot;
+pub mod gv;
+pub mod layout;
 pub mod rdf;
+pub mod svg;
 
 use catplan_core::schema::PathEnd;
 use catplan_core::{CSet, ObId, Part, Schema, Value};
