@@ -391,10 +391,12 @@ impl CSet {
         None
     }
 
-    /// Finds a part of `ob` other than `x` that agrees with `x` on all of `homs`.
+    /// Finds a part of `ob` other than `x` that agrees with `x` on all of `homs` (with no
+    /// legs, every other part of `ob` does, as [`CSet::validate`] sees it).
     pub fn duplicate_of(&self, ob: ObId, x: Part, homs: &[HomId]) -> Option<Part> {
-        let (&first, rest) = homs.split_first()?;
-        let _ = ob;
+        let Some((&first, rest)) = homs.split_first() else {
+            return self.parts(ob).find(|&y| y != x);
+        };
         self.incident(self.subpart(x, first), first)
             .iter()
             .copied()

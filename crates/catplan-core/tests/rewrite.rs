@@ -251,3 +251,24 @@ fn adding_a_present_unique_fact_creates_nothing() {
     assert_eq!(out.state.n_parts(inon), 1);
     assert!(out.added.is_empty(), "{:?}", out.added);
 }
+
+#[test]
+fn adding_a_present_fact_of_a_relation_unique_on_no_legs_creates_nothing() {
+    // `unique HandEmpty()` (no legs): at most one part, so adding one where one is present is
+    // a no-op, as `validate` demands (regression: the merge used to need a first leg).
+    let mut b = SchemaBuilder::new();
+    let empty = b.add_ob("HandEmpty").unwrap();
+    b.add_unique(empty, vec![]).unwrap();
+    let s = Arc::new(b.build());
+    let mut x = CSet::new(s.clone());
+    x.add_part(empty);
+    let k = CSet::new(s.clone());
+    let mut rhs = k.clone();
+    rhs.add_part(empty);
+    let id = Morphism::identity(&k);
+    let rule = Rule::new("put", k.clone(), k.clone(), rhs, id.clone(), id.clone()).unwrap();
+    let out = rule.rewrite(&x, &Match { morphism: id }).unwrap();
+    assert_eq!(out.state.n_parts(empty), 1);
+    assert!(out.added.is_empty(), "{:?}", out.added);
+    out.state.validate().unwrap();
+}

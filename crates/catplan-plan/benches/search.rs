@@ -163,3 +163,49 @@ fn kitchen_sizes(i: usize) -> (usize, usize) {
     let succ = Successors::new(&p.rules);
     (p.init.size(), succ.all_matches(&p.init).len())
 }
+
+/// The kitchen of `bench/kitchen_scale.py`: `loaves` loaves of 8 slices on `loaves / 5`
+/// counters (at least 2), one stool; the goal: the loaves `loaf0`, `loaf1`, `loaf2` on the
+/// stool (pinned by name).
+fn kitchen_scale(loaves: usize) -> Problem {
+    use catplan_plan::builder::{Block, GoalBuilder};
+    let s = kitchen_schema();
+    let counters = (loaves / 5).max(2);
+    let mut b = Block::new().gen("stool", "Stool");
+    for c in 0..counters {
+        b = b.gen(&format!("c{c}"), "Countertop");
+    }
+    for l in 0..loaves {
+        let n = format!("loaf{l}");
+        b = b.gen(&n, "BreadLoaf");
+        for k in 0..8 {
+            let sn = format!("s{l}_{k}");
+            b = b.gen(&sn, "BreadSlice").eq(&format!("{sn}.slice_of"), &n);
+        }
+        let r = format!("on{l}");
+        b = b.gen(&r, "InOn").eq(&format!("{r}.above"), &n).eq(&format!("{r}.below"), &format!("c{}", l % counters));
+    }
+    let mut g = Block::new().gen("st", "Stool");
+    for i in 0..3.min(loaves) {
+        g = g.gen(&format!("l{i}"), "BreadLoaf").gen(&format!("r{i}"), "InOn");
+        g = g.eq(&format!("r{i}.above"), &format!("l{i}")).eq(&format!("r{i}.below"), "st");
+    }
+    let mut goal = GoalBuilder::new(&s, g).pin("st", "stool");
+    for i in 0..3.min(loaves) {
+        goal = goal.pin(&format!("l{i}"), &format!("loaf{i}"));
+    }
+    problem(&s, b, vec![kitchen_move(&s)], goal)
+}
+
+/// Whole greedy searches on big scene graphs (`bench/kitchen_scale.py`): 100 loaves (1,143
+/// elements) and 300 loaves (3,423 elements), lazy GBFS with hFF (1,000 loaves does not
+/// finish in seconds yet, and greedy search on hmax plateaus: see BENCH_NOTES.md).
+#[divan::bench(args = [100, 300], sample_count = 3)]
+fn kitchen_scale_lazy(b: Bencher, loaves: usize) {
+    let p = kitchen_scale(loaves);
+    b.bench(|| {
+        let r = run(&p, Algorithm::LazyGbfs, HeuristicKind::HFF, 0);
+        assert!(r.solved());
+        r.stats.expanded
+    });
+}

@@ -21,12 +21,18 @@
 //! is a proven dead end. Rules that update attributes or merge kept elements have no sound
 //! relaxation here and are refused.
 //!
+//! Only goal-relevant ground actions are built (backward relevance from the goal's pins
+//! through the rules' created parts, see `relevant_bindings` for why hmax stays admissible
+//! and dead ends stay proven); each rule's relaxed matches are searched from the parts a
+//! relevant binding fixes, so the universe of the kitchen with 100 loaves and a goal naming
+//! 3 of them grounds `move` for those 3 loaves only.
+//!
 //! Preferred operators: the actions of the hFF relaxed plan applicable in the state.
 
 use crate::goal::with_pin_labels;
 use crate::problem::Problem;
 use crate::successor::Successors;
-use catplan_core::{pushout, CSet, HomOptions, Morphism, ObId, ObSet, Part, Rule, SearchPlan, UNDEF};
+use catplan_core::{pushout, CSet, HomId, HomOptions, Morphism, ObId, ObSet, Part, Rule, SearchPlan, UNDEF};
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
@@ -52,7 +58,7 @@ pub enum RelaxError {
         why: String,
     },
     /// The relaxed closure grew past its cap.
-    #[error("the delete relaxation has more than {cap} {what}: some rule creates elements from elements it created (use blind or goalcount)")]
+    #[error("the delete relaxation has more than {cap} {what} even restricted to goal-relevant actions: the goal involves too many elements, or some rule creates elements from elements it created (use blind or goalcount)")]
     TooLarge {
         /// Facts or actions.
         what: &'static str,
@@ -96,6 +102,9 @@ struct RuleParts {
     /// `L`'s top parts.
     tops: Vec<(ObId, Part)>,
 }
+
+/// A search with some precondition parts bound, and the images to run it from.
+type BoundPlan = (Vec<(ObId, Part)>, SearchPlan, Vec<Vec<Part>>);
 
 /// A table keyed by rule and a tuple of facts.
 type FactTable<V> = FxHashMap<(u32, Box<[u32]>), V>;
@@ -226,7 +235,6 @@ impl Relaxation {
                 .map(|(o, p)| (o, p, leg_r.at(o, p)))
                 .collect();
             parts.push(RuleParts { glue_in_l, added, tops: tops(&rule.lhs) });
-            plans.push(SearchPlan::compile(&rule.lhs, &HomOptions { monic: ObSet::None, ..Default::default() }, &[]));
             let mut off = Vec::new();
             let mut n = 0;
             for o in s.obs() {
@@ -252,21 +260,44 @@ impl Relaxation {
             |gid: &Vec<Vec<u32>>, rule: usize, images: &[Part], o: ObId, x: Part, offsets: &Vec<Vec<usize>>| {
                 gid[o.idx()][images[offsets[rule][o.idx()] + x as usize] as usize]
             };
+        // Goal relevance: only matches that agree with one of a rule's relevant bindings are
+        // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
+        let relevance = relevant_bindings(problem, &parts, &u);
+        let relax_opts = HomOptions { monic: ObSet::None, ..Default::default() };
+        for (ri, rule) in problem.rules.iter().enumerate() {
+            let mut by_shape: Vec<BoundPlan> = Vec::new();
+            for b in &relevance[ri] {
+                let shape: Vec<(ObId, Part)> = b.iter().map(|&(o, x, _)| (o, x)).collect();
+                let values: Vec<Part> = b.iter().map(|&(_, _, v)| v).collect();
+                match by_shape.iter_mut().find(|(sh, _, _)| *sh == shape) {
+                    Some((_, _, vs)) => vs.push(values),
+                    None => {
+                        let plan = SearchPlan::compile(&rule.lhs, &relax_opts, &shape);
+                        by_shape.push((shape, plan, vec![values]));
+                    }
+                }
+            }
+            plans.push(by_shape);
+        }
         let mut changed = true;
         while changed {
             changed = false;
             for (ri, rule) in problem.rules.iter().enumerate() {
                 let mut found: Vec<Box<[Part]>> = Vec::new();
-                let _ = plans[ri].run(&u, &[], None, &mut |a| {
-                    let mut v = Vec::with_capacity(rule.lhs.size());
-                    for o in s.obs() {
-                        for x in rule.lhs.parts(o) {
-                            v.push(a.get(o, x));
-                        }
+                for (_, plan, values) in &plans[ri] {
+                    for vs in values {
+                        let _ = plan.run(&u, vs, None, &mut |a| {
+                            let mut v = Vec::with_capacity(rule.lhs.size());
+                            for o in s.obs() {
+                                for x in rule.lhs.parts(o) {
+                                    v.push(a.get(o, x));
+                                }
+                            }
+                            found.push(v.into_boxed_slice());
+                            ControlFlow::Continue(())
+                        });
                     }
-                    found.push(v.into_boxed_slice());
-                    ControlFlow::Continue(())
-                });
+                }
                 for images in found {
                     let lkey: Box<[u32]> = images_to_facts(&gid, rule, &images);
                     if action_index.contains_key(&(ri as u32, lkey.clone())) {
@@ -278,12 +309,14 @@ impl Relaxation {
                         Some(a) => a.clone(),
                         None => {
                             let m = succ.unflatten(ri, &images, &u);
-                            let rw = relaxed[ri]
-                                .rewrite(&u, &m)
+                            let before: Vec<u32> = s.obs().map(|o| u.n_parts(o)).collect();
+                            // In place (the universe's columns are not shared): a rewrite
+                            // costs what it adds, not the universe's size.
+                            let catplan_core::Rewritten { state: new, rhs_images, .. } = relaxed[ri]
+                                .rewrite_owned(u, &m)
                                 .map_err(|e| RelaxError::Rewrite { rule: rule.name.clone(), err: e.to_string() })?;
-                            let new = rw.state;
                             for o in s.obs() {
-                                for _ in u.n_parts(o)..new.n_parts(o) {
+                                for _ in before[o.idx()]..new.n_parts(o) {
                                     gid[o.idx()].push(n_facts);
                                     n_facts += 1;
                                 }
@@ -295,7 +328,7 @@ impl Relaxation {
                             let add: Box<[u32]> = parts[ri]
                                 .added
                                 .iter()
-                                .map(|&(o, _, p)| gid[o.idx()][rw.rhs_images[o.idx()][p as usize] as usize])
+                                .map(|&(o, _, p)| gid[o.idx()][rhs_images[o.idx()][p as usize] as usize])
                                 .collect();
                             creations.insert((ri as u32, kkey), add.clone());
                             add
@@ -549,4 +582,161 @@ fn images_to_facts_cols(facts: &FactCols, rule: &Rule, images: &[Part]) -> Box<[
         }
     }
     out.into()
+}
+
+/// A relevant-fact template: the facts of type `.0` whose hom `h` points at the universe
+/// element `x`, for each `(h, x)` in `.1` (no constraint: every fact of the type).
+type Template = (ObId, Vec<(HomId, Part)>);
+
+/// A partial match of a rule's precondition: `(object type, L part, universe element)`.
+type Binding = Vec<(ObId, Part, Part)>;
+
+/// Templates beyond this many stop the analysis; every rule is then treated as relevant
+/// (correct, only slower).
+const MAX_TEMPLATES: usize = 10_000;
+
+/// Extends a partial assignment of `pattern`'s parts to universe elements along the homs
+/// (`x ↦ e` forces `x.h ↦ e.h`). `None` when two paths force different elements on one part.
+fn propagate(pattern: &CSet, u: &CSet, seeds: &[(ObId, Part, Part)]) -> Option<Vec<Vec<Part>>> {
+    let s = pattern.schema();
+    let mut det: Vec<Vec<Part>> = s.obs().map(|o| vec![UNDEF; pattern.n_parts(o) as usize]).collect();
+    let mut stack = Vec::new();
+    for &(o, p, e) in seeds {
+        match det[o.idx()][p as usize] {
+            UNDEF => {
+                det[o.idx()][p as usize] = e;
+                stack.push((o, p));
+            }
+            v if v != e => return None,
+            _ => {}
+        }
+    }
+    while let Some((o, p)) = stack.pop() {
+        let e = det[o.idx()][p as usize];
+        for &h in s.homs_out(o) {
+            let c = s.hom(h).codom;
+            let (q, v) = (pattern.subpart(p, h), u.subpart(e, h));
+            if q == UNDEF || v == UNDEF {
+                continue;
+            }
+            match det[c.idx()][q as usize] {
+                UNDEF => {
+                    det[c.idx()][q as usize] = v;
+                    stack.push((c, q));
+                }
+                w if w != v => return None,
+                _ => {}
+            }
+        }
+    }
+    Some(det)
+}
+
+/// The template of a pattern's top part: its type, with the homs whose targets are determined.
+fn template_of(pattern: &CSet, det: &[Vec<Part>], o: ObId, p: Part) -> Template {
+    let s = pattern.schema();
+    let cons = s
+        .homs_out(o)
+        .iter()
+        .filter_map(|&h| {
+            let q = pattern.subpart(p, h);
+            (q != UNDEF).then(|| det[s.hom(h).codom.idx()][q as usize]).filter(|&v| v != UNDEF).map(|v| (h, v))
+        })
+        .collect();
+    (o, cons)
+}
+
+/// Goal relevance (backward, lifted): per rule, the partial matches ([`Binding`]s) that a
+/// ground action must extend to be worth grounding; an empty binding admits every match, no
+/// binding at all means the rule is never grounded.
+///
+/// Relevant facts are described by [`Template`]s. The goal's templates are its top parts
+/// with every hom whose target the pins determine (a pinned part matches the one initial
+/// element with its label; a determined part determines what its homs point at). A rule
+/// regresses a template `(o, C)` through each part `p` of type `o` it creates: for each
+/// `(h, x)` in `C` with `p.h` a kept part, that kept part must match `x`; the binding is
+/// everything this determines in the precondition `L`, and the templates of `L`'s top parts
+/// under it are relevant in turn. To a fixpoint.
+///
+/// Why this keeps the heuristics right. The sweep gives the goal fact the cost of its
+/// cheapest relaxed derivation, and a derivation uses only actions that add, directly or
+/// through a chain of preconditions, a precondition of the goal: the backward-relevant
+/// actions. Each of those extends some binding: by induction along the chain, a relevant fact
+/// matches a template (the goal's preconditions do by construction; a fact that action `a`
+/// creates through part `p` has `f.h` = the image of `p.h`, which for a kept `p.h` is the
+/// match's image of that part, so `a`'s match agrees with the regressed binding, and `a`'s
+/// preconditions match the regressed templates since their determined homs are computed
+/// from the same match). So dropping the others leaves the goal's cost, and every relaxed
+/// plan of it, unchanged: hmax stays admissible, hadd and hFF are what they were, and an
+/// infinite value still proves a dead end, because forward reachability within the relevant
+/// actions reaches every relevant fact the full closure reaches (a relevant fact's achiever is
+/// itself relevant). Facts of real states that no relevant action creates are unknown to the
+/// universe and ignored, which is sound for the same reason. Templates are an
+/// over-approximation (attributes and non-kept targets are not tracked), which only costs
+/// speed; past [`MAX_TEMPLATES`] every rule counts as relevant.
+fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet) -> Vec<Vec<Binding>> {
+    let s = &problem.schema;
+    let all = || problem.rules.iter().map(|_| vec![Vec::new()]).collect();
+    // Goal templates from the pins.
+    let gp = &problem.goal.pattern;
+    let mut seeds = Vec::new();
+    for pin in &problem.goal.pins {
+        let mut hits = u.parts(pin.ob).filter(|&e| u.label(pin.ob, e) == Some(pin.label.as_str()));
+        if let (Some(e), None) = (hits.next(), hits.next()) {
+            seeds.push((pin.ob, pin.part, e));
+        }
+    }
+    let Some(gdet) = propagate(gp, u, &seeds) else { return all() };
+    let mut templates: Vec<Template> = Vec::new();
+    let add_template = |templates: &mut Vec<Template>, t: Template| {
+        // Skip a template that an existing one (fewer constraints, all shared) subsumes.
+        if !templates.iter().any(|(o, c)| *o == t.0 && c.iter().all(|x| t.1.contains(x))) {
+            templates.push(t);
+        }
+    };
+    for (o, p) in tops(gp) {
+        add_template(&mut templates, template_of(gp, &gdet, o, p));
+    }
+    let mut bindings: Vec<Vec<Binding>> = problem.rules.iter().map(|_| Vec::new()).collect();
+    let mut i = 0;
+    while i < templates.len() {
+        if templates.len() > MAX_TEMPLATES {
+            return all();
+        }
+        let (o, cons) = templates[i].clone();
+        i += 1;
+        for (ri, rule) in problem.rules.iter().enumerate() {
+            for &(_, p, _) in parts[ri].added.iter().filter(|a| a.0 == o) {
+                let mut seeds = Vec::new();
+                for &(h, x) in &cons {
+                    let c = s.hom(h).codom;
+                    let y = rule.rhs.subpart(p, h);
+                    if let Some(k) = rule.glue.parts(c).find(|&k| rule.r.at(c, k) == y) {
+                        seeds.push((c, rule.l.at(c, k), x));
+                    }
+                }
+                let Some(det) = propagate(&rule.lhs, u, &seeds) else { continue };
+                let b: Binding = s
+                    .obs()
+                    .flat_map(|ob| rule.lhs.parts(ob).map(move |x| (ob, x)))
+                    .filter(|&(ob, x)| det[ob.idx()][x as usize] != UNDEF)
+                    .map(|(ob, x)| (ob, x, det[ob.idx()][x as usize]))
+                    .collect();
+                if bindings[ri].contains(&b) {
+                    continue;
+                }
+                bindings[ri].push(b);
+                for &(to, tp) in &parts[ri].tops {
+                    add_template(&mut templates, template_of(&rule.lhs, &det, to, tp));
+                }
+            }
+        }
+    }
+    // An empty binding admits every match: the others add nothing.
+    for bs in &mut bindings {
+        if bs.iter().any(|b| b.is_empty()) {
+            *bs = vec![Vec::new()];
+        }
+    }
+    bindings
 }
