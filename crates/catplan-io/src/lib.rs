@@ -4,6 +4,7 @@
 #![deny(missing_docs)]
 
 pub mod json;
+pub mod pddl;
 
 pub use json::{
     acset_from_json, acset_to_json, morphism_from_json, morphism_to_json, rule_from_json, schema_from_json,

@@ -44,6 +44,7 @@ pub enum Command {
   catplan plan examples/kitchen/kitchen.cat
   catplan plan examples/hanoi/hanoi.cat --search astar --heuristic hmax --json
   catplan plan examples/blocksworld/blocksworld.cat --search gbfs --heuristic hff --max-time 10 --plan-out plan.txt
+  catplan plan --pddl domain.pddl problem.pddl --search lazy-gbfs --heuristic hff --plan-out plan.ipc
 
 Searches: bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs (the authors' depth-first baseline).
 Heuristics: blind, goalcount, hmax, hadd, hff. Optimal: bfs (unit costs), ucs, astar with blind or hmax.
@@ -54,6 +55,9 @@ Exit codes: 0 solved, 1 bad input, 3 unsolvable or a limit was reached (the stat
         after_help = "Example:\n  catplan plan examples/kitchen/kitchen.cat --plan-out plan.txt\n  catplan validate examples/kitchen/kitchen.cat --problem serve --plan plan.txt"
     )]
     Validate(ValidateArgs),
+    /// Translate a PDDL domain and problem into a `.cat` file.
+    #[command(after_help = "Example:\n  catplan import domain.pddl problem.pddl -o task.cat\n  catplan plan task.cat")]
+    Import(ImportArgs),
     /// Find homomorphisms between two C-sets given as Catlab JSON.
     #[command(
         after_help = "Examples:\n  catplan hom --schema graph.json path3.json path4.json\n  catplan hom --schema graph.json --monic --count pattern.json world.json"
@@ -69,8 +73,13 @@ Exit codes: 0 solved, 1 bad input, 3 unsolvable or a limit was reached (the stat
 /// Options of `catplan plan`.
 #[derive(Args, Debug)]
 pub struct PlanArgs {
-    /// The `.cat` file holding the problem.
-    pub file: String,
+    /// The `.cat` file holding the problem (or use `--pddl DOMAIN PROBLEM`).
+    #[arg(required_unless_present = "pddl")]
+    pub file: Option<String>,
+    /// Plan a PDDL task instead: a domain file and a problem file. Plans print in IPC form,
+    /// `(pick-up a)` a line, which VAL's `Validate` accepts.
+    #[arg(long, num_args = 2, value_names = ["DOMAIN", "PROBLEM"], conflicts_with = "file")]
+    pub pddl: Option<Vec<String>>,
     /// The problem to solve (may be left out when the file has one).
     #[arg(long)]
     pub problem: Option<String>,
@@ -111,6 +120,21 @@ pub struct PlanArgs {
     #[arg(long)]
     pub report: Option<String>,
     /// Print JSON: status, cost, steps, statistics.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options of `catplan import`.
+#[derive(Args, Debug)]
+pub struct ImportArgs {
+    /// The PDDL domain file.
+    pub domain: String,
+    /// The PDDL problem file.
+    pub problem: String,
+    /// Write the `.cat` file here (atomically) instead of stdout.
+    #[arg(short, long)]
+    pub output: Option<String>,
+    /// Print a JSON report.
     #[arg(long)]
     pub json: bool,
 }
@@ -269,6 +293,9 @@ pub enum ExportFormat {
     Ntriples,
     /// RDF Turtle, the same triples.
     Turtle,
+    /// A problem as a PDDL domain and problem (with `-o PREFIX`: `PREFIX-domain.pddl` and
+    /// `PREFIX-problem.pddl`; on stdout: the domain, then the problem).
+    Pddl,
 }
 
 /// Who draws the pictures of `catplan export --to svg|png`.

@@ -39,6 +39,9 @@ pub fn run(a: &ExportArgs) -> Result<(), Failure> {
         let bytes = picture(m, &a.item, info.kind, a.to, a.renderer).map_err(|e| input_error(a.json, e))?;
         return write_picture(a, info.kind, bytes);
     }
+    if a.to == ExportFormat::Pddl {
+        return export_pddl(a, m, info.kind);
+    }
     let text = match (a.to, info.kind) {
         (ExportFormat::Json, kind) => format!("{}\n", to_json(m, &a.item, kind)),
         (ExportFormat::Dot, ItemKind::Schema) => {
@@ -75,7 +78,7 @@ pub fn run(a: &ExportArgs) -> Result<(), Failure> {
         (ExportFormat::Ntriples | ExportFormat::Turtle, _) => {
             return Err(unsupported("RDF is written for instances (their category of elements) and schemas"))
         }
-        (ExportFormat::Svg | ExportFormat::Png, _) => unreachable!("pictures are written above"),
+        (ExportFormat::Svg | ExportFormat::Png | ExportFormat::Pddl, _) => unreachable!("written above"),
     };
     if a.json {
         if let Some(path) = &a.output {
@@ -96,6 +99,38 @@ pub fn run(a: &ExportArgs) -> Result<(), Failure> {
         return emit(None, &format!("{v}\n"));
     }
     emit(a.output.as_deref(), &text)
+}
+
+/// A problem as a PDDL domain and problem: with `-o PREFIX` two files, else both on stdout.
+fn export_pddl(a: &ExportArgs, m: &Module, kind: ItemKind) -> Result<(), Failure> {
+    let Some(decl) = m.problem(&a.item).filter(|_| kind == ItemKind::Problem) else {
+        return Err(input_error(
+            a.json,
+            format!("{}: `{}` is not a problem; PDDL is written for problems", a.file, a.item),
+        ));
+    };
+    let problem = super::plan::to_plan_problem(m, decl).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    let (domain, task) = catplan_io::pddl::export(&problem, &decl.schema, &decl.name)
+        .map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    let written = match &a.output {
+        Some(prefix) => {
+            let (d, p) = (format!("{prefix}-domain.pddl"), format!("{prefix}-problem.pddl"));
+            emit(Some(&d), &domain)?;
+            emit(Some(&p), &task)?;
+            Some(vec![d, p])
+        }
+        None => None,
+    };
+    if a.json {
+        let v = json!({"status": "ok", "item": a.item, "format": "pddl", "written": written,
+            "domain": if written.is_none() { json!(domain) } else { Json::Null },
+            "problem": if written.is_none() { json!(task) } else { Json::Null }});
+        return emit(None, &format!("{v}\n"));
+    }
+    if written.is_none() {
+        emit(None, &format!("{domain}\n{task}"))?;
+    }
+    Ok(())
 }
 
 /// The SVG or PNG picture of a schema, an instance or a rule.

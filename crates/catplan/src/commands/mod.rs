@@ -5,6 +5,7 @@ mod apply;
 mod check;
 mod export;
 mod hom;
+mod import;
 mod matching;
 pub(crate) mod plan;
 mod rewrite;
@@ -30,6 +31,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Export(a) => export::run(&a),
         Command::Plan(a) => plan::run(&a),
         Command::Validate(a) => validate::run(&a),
+        Command::Import(a) => import::run(&a),
         Command::Hom(a) => hom::run(&a),
         Command::Rewrite(a) => rewrite::run(&a),
     }

@@ -13,15 +13,44 @@ use std::sync::Arc;
 use std::time::Duration;
 
 pub fn run(a: &PlanArgs) -> Result<(), Failure> {
-    let loaded = load_cat(&a.file, a.json)?;
-    let decl = find_problem(&loaded, &a.file, a.problem.as_deref(), a.json)?;
-    let problem = to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    if let Some(files) = &a.pddl {
+        return run_pddl(a, &files[0], &files[1]);
+    }
+    let file = a.file.as_deref().expect("clap requires FILE without --pddl");
+    let loaded = load_cat(file, a.json)?;
+    let decl = find_problem(&loaded, file, a.problem.as_deref(), a.json)?;
+    let problem = to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
     let config = search_config(a)?;
-    let result = search(&problem, &config).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    let result = search(&problem, &config).map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
     if let Some(path) = &a.report {
         emit(Some(path), &crate::report::render_html(&loaded.module, decl, &problem, &result))?;
     }
-    report(a, &problem, &result)
+    let text = result.plan().map(|p| plan_text(&p));
+    report(a, &problem, &result, text)
+}
+
+/// Plans a PDDL task; the plan prints (and `--plan-out` writes) in IPC form with PDDL names.
+fn run_pddl(a: &PlanArgs, domain: &str, problem_file: &str) -> Result<(), Failure> {
+    if a.report.is_some() {
+        return Err(input_error(a.json, "--report needs a .cat problem (try `catplan import` first)".into()));
+    }
+    let task = load_pddl(domain, problem_file, a.json)?;
+    let config = search_config(a)?;
+    let result = search(&task.problem, &config).map_err(|e| input_error(a.json, format!("{problem_file}: {e}")))?;
+    let text = result.solved().then(|| task.ipc_plan(&result.steps));
+    report(a, &task.problem, &result, text)
+}
+
+/// Reads and translates a PDDL domain and problem, rendering errors at their place.
+pub(crate) fn load_pddl(domain: &str, problem: &str, json: bool) -> Result<catplan_io::pddl::PddlTask, Failure> {
+    let (d, p) = (crate::output::read(domain)?, crate::output::read(problem)?);
+    catplan_io::pddl::load(&d, &p).map_err(|e| {
+        let (name, src) = match e.file {
+            catplan_io::pddl::PddlFile::Domain => (domain, &d),
+            _ => (problem, &p),
+        };
+        input_error(json, e.render(name, src))
+    })
 }
 
 /// The problem named on the command line, or the file's only one.
@@ -120,22 +149,25 @@ pub(crate) fn search(problem: &Problem, config: &SearchConfig) -> Result<SearchR
     result
 }
 
-/// Prints the plan (stdout) and a summary (stderr), or the JSON result; writes `--plan-out`.
-fn report(a: &PlanArgs, problem: &Problem, r: &SearchResult) -> Result<(), Failure> {
-    let plan = r.plan();
-    if let (Some(path), Some(plan)) = (&a.plan_out, &plan) {
-        emit(Some(path), &plan_text(plan))?;
+/// Prints the plan `text` (stdout) and a summary (stderr), or the JSON result; writes
+/// `--plan-out`.
+fn report(a: &PlanArgs, problem: &Problem, r: &SearchResult, text: Option<String>) -> Result<(), Failure> {
+    if let (Some(path), Some(text)) = (&a.plan_out, &text) {
+        emit(Some(path), text)?;
     }
     if a.json {
         let mut v = serde_json::to_value(r).map_err(|e| Failure::Input(e.to_string()))?;
         v["search"] = json!({"algorithm": a.search, "heuristic": a.heuristic});
+        if a.pddl.is_some() {
+            v["ipc"] = json!(text);
+        }
         emit(None, &format!("{v}\n"))?;
     } else {
-        if let Some(plan) = &plan {
-            emit(None, &plan_text(plan))?;
-            if a.show_states {
-                show_states(problem, plan)?;
-            }
+        if let Some(text) = &text {
+            emit(None, text)?;
+        }
+        if let (true, Some(plan)) = (a.show_states, r.plan()) {
+            show_states(problem, &plan)?;
         }
         eprintln!("{}", summary(a, r));
     }

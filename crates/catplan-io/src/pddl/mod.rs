@@ -1,0 +1,228 @@
+//! PDDL in and out: a STRIPS domain and problem (with typing, `either`, negative
+//! preconditions, equality, constants and constant action costs) become a catplan
+//! [`Problem`]: types are object types with is-a morphisms to their parents, each predicate a
+//! relation object declared unique (its facts are its elements), each action one or more DPO
+//! rules, the goal a pattern pinned to the goal's objects. Plans come back as IPC plan files
+//! that VAL's `Validate` accepts. The other way, [`export`] writes a catplan problem as PDDL.
+//!
+//! The translation is described in `crates/catplan-io/PDDL.md`.
+//!
+//! # Example
+//! ```
+//! use catplan_io::pddl::load;
+//! use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig};
+//!
+//! let domain = "(define (domain switches) (:requirements :strips :typing :negative-preconditions)
+//!   (:types switch)
+//!   (:predicates (on ?s - switch))
+//!   (:action turn-on :parameters (?s - switch)
+//!     :precondition (not (on ?s)) :effect (on ?s)))";
+//! let problem = "(define (problem two) (:domain switches)
+//!   (:objects a b - switch) (:init (on a)) (:goal (and (on a) (on b))))";
+//! let task = load(domain, problem).unwrap();
+//! let result = plan(&task.problem, &SearchConfig::new(Algorithm::Bfs, HeuristicKind::Blind)).unwrap();
+//! assert_eq!(task.ipc_plan(&result.steps), "(turn-on b)\n; cost = 1 (unit cost)\n");
+//! ```
+
+mod cat;
+mod error;
+mod export;
+mod names;
+mod normalize;
+mod translate;
+mod variants;
+
+pub use error::{PddlError, PddlErrorKind, PddlFile};
+pub use export::export;
+
+use catplan_plan::{PlanStep, Problem};
+use normalize::NTask;
+use translate::{Layout, RuleInfo};
+
+/// A PDDL task translated to catplan, with what is needed to print plans with PDDL names.
+#[derive(Clone, Debug)]
+pub struct PddlTask {
+    /// The planning problem: schema, initial state, rules, goal.
+    pub problem: Problem,
+    /// The domain's name, as written.
+    pub domain_name: String,
+    /// The problem's name, as written.
+    pub problem_name: String,
+    task: NTask,
+    layout: Layout,
+    rules: Vec<RuleInfo>,
+}
+
+/// Reads a PDDL domain and problem and translates them into a catplan problem.
+///
+/// # Errors
+/// A [`PddlError`] at its place in one of the two texts: syntax errors, constructs outside the
+/// supported fragment (conditional effects, quantifiers, disjunctions, numeric fluents,
+/// derived predicates, durative actions, ...), undeclared names and ill-typed arguments.
+pub fn load(domain_src: &str, problem_src: &str) -> Result<PddlTask, PddlError> {
+    load_with(domain_src, problem_src, &LoadOptions::default())
+}
+
+/// How [`load_with`] translates.
+#[derive(Clone, Debug)]
+pub struct LoadOptions {
+    /// Identify states by the names of all objects (default), as PDDL does: two states are
+    /// one only if they have the same facts. Off, the planner identifies states up to
+    /// renamings of the objects the goal does not name (a symmetry reduction, sound but
+    /// costly on large states: its isomorphism tests dominate the search).
+    pub identify_objects: bool,
+}
+
+impl Default for LoadOptions {
+    fn default() -> LoadOptions {
+        LoadOptions { identify_objects: true }
+    }
+}
+
+/// As [`load`], with options.
+///
+/// # Errors
+/// As [`load`].
+pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> Result<PddlTask, PddlError> {
+    let d = catplan_pddl::parse_domain(domain_src).map_err(|e| PddlError::syntax(PddlFile::Domain, e))?;
+    let p = catplan_pddl::parse_problem(problem_src).map_err(|e| PddlError::syntax(PddlFile::Problem, e))?;
+    let task = normalize::normalize(&d, domain_src, &p, problem_src)?;
+    let protos = variants::all_protos(&task, domain_src)?;
+    let t = translate::translate(&task, protos, options.identify_objects);
+    Ok(PddlTask {
+        problem: t.problem,
+        domain_name: task.domain_name.clone(),
+        problem_name: task.problem_name.clone(),
+        task,
+        layout: t.layout,
+        rules: t.rules,
+    })
+}
+
+impl PddlTask {
+    /// Whether the domain gives actions costs (`(increase (total-cost) N)`); otherwise every
+    /// action costs 1.
+    pub fn has_action_costs(&self) -> bool {
+        self.task.action_costs
+    }
+
+    /// The PDDL action a rule of [`PddlTask::problem`] stands for (several rules may stand
+    /// for one action), by rule name.
+    pub fn action_of_rule(&self, rule: &str) -> Option<&str> {
+        self.rules.iter().find(|r| r.name == rule).map(|r| self.task.actions[r.proto.action].name.as_str())
+    }
+
+    /// The ground PDDL actions of a catplan plan of this task, `(name arg ...)` each, in order.
+    /// A step whose rule is not one of this task's, or that leaves a parameter unbound, is
+    /// `None`.
+    pub fn ground_actions(&self, steps: &[PlanStep]) -> Vec<Option<catplan_pddl::PlanStep>> {
+        steps
+            .iter()
+            .map(|st| {
+                let info = self.rules.iter().find(|r| r.name == st.rule)?;
+                let action = &self.task.actions[info.proto.action];
+                let mut args = Vec::new();
+                for &v in &info.proto.param_vars {
+                    let var = &info.proto.vars[v];
+                    match var.constant {
+                        Some(c) => args.push(self.task.objects[c].name.clone()),
+                        None => args.push(st.bindings.get(&info.gens[v])?.to_string()),
+                    }
+                }
+                Some(catplan_pddl::PlanStep::new(&action.name, &args))
+            })
+            .collect()
+    }
+
+    /// Reads an IPC plan file of this task (as Fast Downward writes it, or pyperplan) into
+    /// catplan plan steps, finding for each ground action the one of its rules that applies
+    /// in the state reached so far. The steps can be checked with [`catplan_plan::validate()`].
+    ///
+    /// # Errors
+    /// A syntax error of the plan file, or a step (at its place) whose action is unknown,
+    /// whose arguments do not fit, or that does not apply.
+    pub fn steps_from_ipc(&self, plan_src: &str) -> Result<Vec<PlanStep>, PddlError> {
+        let plan = catplan_pddl::parse_plan(plan_src).map_err(|e| PddlError::syntax(PddlFile::Plan, e))?;
+        let mut replay = catplan_plan::Replayer::new(&self.problem);
+        let mut out = Vec::new();
+        let object = |n: &catplan_pddl::Name| -> Option<usize> {
+            self.task.objects.iter().position(|o| o.name.to_lowercase() == n.as_str())
+        };
+        for (i, st) in plan.steps.iter().enumerate() {
+            let bad = |msg: String| PddlError::at(PddlErrorKind::InvalidPlan, PddlFile::Plan, plan_src, st.span, msg);
+            let mut why = format!("no action `{}` with {} arguments", st.action, st.args.len());
+            let mut done = None;
+            for info in self.rules.iter().filter(|r| {
+                let a = &self.task.actions[r.proto.action];
+                a.name.to_lowercase() == st.action.as_str() && a.params.len() == st.args.len()
+            }) {
+                let p = &info.proto;
+                let mut chosen: Vec<Option<usize>> = vec![None; p.vars.len()];
+                let mut fits = true;
+                for (k, arg) in st.args.iter().enumerate() {
+                    let Some(o) = object(arg) else {
+                        return Err(bad(format!("step {}: no object `{arg}`", i + 1)));
+                    };
+                    let v = p.param_vars[k];
+                    fits &= p.vars[v].constant.is_none_or(|c| c == o) && chosen[v].is_none_or(|c| c == o);
+                    chosen[v] = Some(o);
+                }
+                if !fits {
+                    continue;
+                }
+                let bindings = p
+                    .vars
+                    .iter()
+                    .enumerate()
+                    .filter(|(_, var)| var.constant.is_none())
+                    .filter_map(|(v, _)| chosen[v].map(|o| (info.gens[v].clone(), self.task.objects[o].name.clone())))
+                    .collect();
+                let step =
+                    PlanStep { rule: info.name.clone(), bindings: catplan_plan::Bindings(bindings), shown: Vec::new() };
+                match replay.apply_step(&step) {
+                    Ok(full) => {
+                        done = Some(full);
+                        break;
+                    }
+                    Err(e) => why = e.to_string(),
+                }
+            }
+            match done {
+                Some(full) => out.push(full),
+                None => return Err(bad(format!("step {} does not apply: {why}", i + 1))),
+            }
+        }
+        Ok(out)
+    }
+
+    /// The plan as an IPC plan file: one ground action a line, `(pick-up a)`, then
+    /// `; cost = N (unit cost)` (or `(general cost)` with action costs), as VAL's `Validate`
+    /// and Fast Downward read and write it. A step that is not of this task is written as a
+    /// comment line.
+    pub fn ipc_plan(&self, steps: &[PlanStep]) -> String {
+        let mut out = String::new();
+        let mut cost = 0.0;
+        for (st, g) in steps.iter().zip(self.ground_actions(steps)) {
+            match g {
+                Some(g) => {
+                    out.push_str(&catplan_pddl::write_plan(&catplan_pddl::Plan { steps: vec![g], cost: None }));
+                }
+                None => out.push_str(&format!("; not a step of this task: {st}\n")),
+            }
+            cost += self.rules.iter().find(|r| r.name == st.rule).map_or(0.0, |r| r.proto.cost);
+        }
+        if self.task.action_costs {
+            out.push_str(&format!("; cost = {cost} (general cost)\n"));
+        } else {
+            out.push_str(&format!("; cost = {} (unit cost)\n", steps.len()));
+        }
+        out
+    }
+}
+
+/// Writes the task as a `.cat` file (schema, initial instance, rules, problem) that
+/// `catplan_lang` reads back to the same problem, for `catplan import`. PDDL.md lists the few
+/// things the language cannot say exactly (they change no plan cost; the file notes them).
+pub fn to_cat(task: &PddlTask) -> String {
+    cat::write(task)
+}

@@ -1,0 +1,516 @@
+//! From a checked STRIPS task and its rule prototypes to catplan values: the schema (types as
+//! objects with is-a morphisms to their parents, each predicate a unique relation object with
+//! one leg per argument), the initial C-set, the DPO rules and the goal.
+
+use super::names::{capitalised, cat_ident, Names};
+use super::normalize::{NAtom, NTask};
+use super::variants::{minimal_types, Proto};
+use catplan_core::{CSet, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, UNDEF};
+use catplan_plan::{Forbid, Goal, Pin, Problem};
+use std::sync::Arc;
+
+/// Where each PDDL thing went in the schema.
+#[derive(Clone, Debug)]
+pub(crate) struct Layout {
+    /// Per PDDL type, its object type if kept.
+    pub(crate) type_ob: Vec<Option<ObId>>,
+    /// Per kept type, its kept parents and the is-a morphism to each.
+    pub(crate) isa: Vec<Vec<(usize, HomId)>>,
+    /// Kept types, subtypes before their ancestors.
+    pub(crate) kept_order: Vec<usize>,
+    /// Per predicate, its relation object if used.
+    pub(crate) pred_ob: Vec<Option<ObId>>,
+    /// Per predicate, its legs (one per argument).
+    pub(crate) legs: Vec<Vec<HomId>>,
+    /// Per predicate, per argument, the type the leg points at.
+    pub(crate) leg_type: Vec<Vec<usize>>,
+    /// Per object, its marker (object type, leg, type the leg points at) if a rule names it.
+    pub(crate) marker: Vec<Option<(ObId, HomId, usize)>>,
+    /// The one-element object type that the facts of nullary predicates point at (so that
+    /// their uniqueness has a leg to be unique on), if a nullary predicate is used.
+    pub(crate) unit: Option<ObId>,
+}
+
+impl Layout {
+    /// The type of an object's main element (the one its label names first: its most
+    /// specific kept type, first in schema order).
+    pub(crate) fn main_type(&self, task: &NTask, types: &[usize]) -> Option<usize> {
+        let has = task.closure(types);
+        self.kept_order.iter().copied().find(|&t| has[t])
+    }
+
+    /// The most specific kept types of an object (one element each that no is-a reaches), the
+    /// main one first.
+    pub(crate) fn bottoms(&self, task: &NTask, types: &[usize]) -> Vec<usize> {
+        let has = task.closure(types);
+        let e: Vec<usize> = self.kept_order.iter().copied().filter(|&t| has[t]).collect();
+        e.iter().copied().filter(|&t| !e.iter().any(|&u| u != t && task.is_subtype(u, t))).collect()
+    }
+}
+
+/// A path of is-a morphisms from kept type `from` up to kept type `to`, if `to` is above.
+pub(crate) fn isa_path(task: &NTask, isa: &[Vec<(usize, HomId)>], from: usize, to: usize) -> Option<Vec<HomId>> {
+    if from == to {
+        return Some(Vec::new());
+    }
+    for &(q, h) in &isa[from] {
+        if task.is_subtype(q, to) {
+            if let Some(mut rest) = isa_path(task, isa, q, to) {
+                rest.insert(0, h);
+                return Some(rest);
+            }
+        }
+    }
+    None
+}
+
+/// One rule with what printing a plan needs.
+#[derive(Clone, Debug)]
+pub(crate) struct RuleInfo {
+    /// The rule's prototype.
+    pub(crate) proto: Proto,
+    /// The rule's name.
+    pub(crate) name: String,
+    /// Per variable, its generator name in the rule.
+    pub(crate) gens: Vec<String>,
+}
+
+/// The translated task.
+pub(crate) struct Translated {
+    pub(crate) problem: Problem,
+    pub(crate) layout: Layout,
+    pub(crate) rules: Vec<RuleInfo>,
+}
+
+/// Builds the schema, the initial state, the rules and the goal.
+pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool) -> Translated {
+    let n_types = task.types.len();
+    let n_preds = task.preds.len();
+    // What is used: predicates of rules and the goal, types of variables and legs.
+    let mut pred_used = vec![false; n_preds];
+    let mut type_used = vec![false; n_types];
+    let mut marked = vec![false; task.objects.len()];
+    for p in &protos {
+        for a in p.pre.iter().chain(&p.add).chain(&p.neg) {
+            pred_used[a.pred] = true;
+        }
+        for v in &p.vars {
+            for &t in &v.types {
+                type_used[t] = true;
+            }
+            if let Some(c) = v.constant {
+                marked[c] = true;
+            }
+        }
+    }
+    for a in task.goal_pos.iter().chain(&task.goal_neg) {
+        pred_used[a.pred] = true;
+    }
+    let leg_type: Vec<Vec<usize>> =
+        task.preds.iter().map(|p| p.args.iter().map(|alts| common_ancestor(task, alts)).collect()).collect();
+    for (p, used) in pred_used.iter().enumerate() {
+        if *used {
+            for &t in &leg_type[p] {
+                type_used[t] = true;
+            }
+        }
+    }
+    // An inequality needs a table both variables have an element in.
+    let mut kept = type_used.clone();
+    for p in &protos {
+        for &(a, b) in &p.neq {
+            if common_kept(task, &kept, &p.vars[a].types, &p.vars[b].types).is_none() {
+                kept[0] = true;
+            }
+        }
+    }
+    // Subtypes first (more ancestors first).
+    let mut kept_order: Vec<usize> = (0..n_types).filter(|&t| kept[t]).collect();
+    kept_order.sort_by_key(|&t| std::cmp::Reverse(task.ancestors[t].iter().filter(|&&x| x).count()));
+    // Relation objects, fewest initial facts first (the match search breaks ties by order).
+    let mut init_count = vec![0usize; n_preds];
+    for a in &task.init {
+        init_count[a.pred] += 1;
+    }
+    let mut pred_order: Vec<usize> = (0..n_preds).filter(|&p| pred_used[p]).collect();
+    pred_order.sort_by_key(|&p| init_count[p]);
+
+    let mut names = Names::new();
+    let mut b = SchemaBuilder::new();
+    let mut type_ob = vec![None; n_types];
+    for &t in &kept_order {
+        let name = names.fresh(&cat_ident(&capitalised(&task.types[t].name.to_lowercase())));
+        type_ob[t] = Some(b.add_ob(&name).expect("fresh name"));
+    }
+    let mut marker_ob = vec![None; task.objects.len()];
+    for (o, m) in marked.iter().enumerate() {
+        if *m {
+            let name = names.fresh(&format!("Is_{}", cat_ident(&task.objects[o].name.to_lowercase())));
+            marker_ob[o] = Some(b.add_ob(&name).expect("fresh name"));
+        }
+    }
+    let mut pred_ob = vec![None; n_preds];
+    for &p in &pred_order {
+        let name = names.fresh(&cat_ident(&task.preds[p].name.to_lowercase()));
+        pred_ob[p] = Some(b.add_ob(&name).expect("fresh name"));
+    }
+    let unit = pred_order
+        .iter()
+        .any(|&p| task.preds[p].args.is_empty())
+        .then(|| b.add_ob(&names.fresh("Unit")).expect("fresh name"));
+    let mut isa: Vec<Vec<(usize, HomId)>> = vec![Vec::new(); n_types];
+    for &t in &kept_order {
+        for q in kept_parents(task, &kept, t) {
+            let name = names.fresh(&format!(
+                "{}_is_{}",
+                cat_ident(&task.types[t].name.to_lowercase()),
+                cat_ident(&task.types[q].name.to_lowercase())
+            ));
+            let h = b.add_hom(&name, type_ob[t].expect("kept"), type_ob[q].expect("kept")).expect("fresh name");
+            isa[t].push((q, h));
+        }
+    }
+    // Where a type has several parents that meet again above, the paths up agree.
+    for &t in &kept_order {
+        let parents: Vec<(usize, HomId)> = isa[t].clone();
+        for (i, &(p1, h1)) in parents.iter().enumerate() {
+            for &(p2, h2) in &parents[i + 1..] {
+                let common: Vec<usize> =
+                    kept_order.iter().copied().filter(|&u| task.is_subtype(p1, u) && task.is_subtype(p2, u)).collect();
+                for &u in common.iter().filter(|&&u| !common.iter().any(|&v| v != u && task.is_subtype(v, u))) {
+                    let up = |from: usize, first: HomId| {
+                        let mut homs = vec![first];
+                        homs.extend(isa_path(task, &isa, from, u).expect("an ancestor is reachable"));
+                        catplan_core::Path { start: type_ob[t].expect("kept"), homs, attr: None }
+                    };
+                    b.add_equation(None, up(p1, h1), up(p2, h2)).expect("both paths go from t to u");
+                }
+            }
+        }
+    }
+    let mut marker: Vec<Option<(ObId, HomId, usize)>> = vec![None; task.objects.len()];
+    for o in 0..task.objects.len() {
+        if let Some(ob) = marker_ob[o] {
+            let t = minimal_types(task, &task.objects[o].types)[0];
+            let name = names.fresh(&format!("is_{}", cat_ident(&task.objects[o].name.to_lowercase())));
+            let h = b.add_hom(&name, ob, type_ob[t].expect("a constant's type is kept")).expect("fresh name");
+            b.add_unique(ob, vec![h]).expect("leg of the marker");
+            marker[o] = Some((ob, h, t));
+        }
+    }
+    let mut legs: Vec<Vec<HomId>> = vec![Vec::new(); n_preds];
+    for &p in &pred_order {
+        let pname = cat_ident(&task.preds[p].name.to_lowercase());
+        let ob = pred_ob[p].expect("used");
+        for (k, &t) in leg_type[p].iter().enumerate() {
+            let name = names.fresh(&format!("{pname}_{}", k + 1));
+            legs[p].push(b.add_hom(&name, ob, type_ob[t].expect("leg types are kept")).expect("fresh name"));
+        }
+        if let (true, Some(u)) = (legs[p].is_empty(), unit) {
+            legs[p].push(b.add_hom(&names.fresh(&format!("{pname}_unit")), ob, u).expect("fresh name"));
+        }
+        b.add_unique(ob, legs[p].clone()).expect("legs of the relation");
+    }
+    let schema = Arc::new(b.build());
+    let layout = Layout { type_ob, isa, kept_order, pred_ob, legs, leg_type, marker, unit };
+
+    // The initial state: every object with an element per kept type it has.
+    let mut init = CSet::new(schema.clone());
+    let unit_part = layout.unit.map_or(UNDEF, |u| init.add_part(u));
+    let mut elems: Vec<Vec<Part>> = Vec::with_capacity(task.objects.len());
+    for (o, obj) in task.objects.iter().enumerate() {
+        let e = add_object(task, &layout, &mut init, &obj.types, Some(&obj.name));
+        if let Some((mob, h, t)) = layout.marker[o] {
+            let m = init.add_part(mob);
+            init.set_subpart(m, h, e[t]);
+        }
+        elems.push(e);
+    }
+    for a in &task.init {
+        if let Some(ob) = layout.pred_ob[a.pred] {
+            let f = init.add_part(ob);
+            for (k, &arg) in a.args.iter().enumerate() {
+                init.set_subpart(f, layout.legs[a.pred][k], elems[arg][layout.leg_type[a.pred][k]]);
+            }
+            if a.args.is_empty() {
+                init.set_subpart(f, layout.legs[a.pred][0], unit_part);
+            }
+        }
+    }
+
+    // Rules.
+    let mut rule_names = Names::new();
+    let mut rules = Vec::new();
+    let mut infos = Vec::new();
+    for proto in protos {
+        let base = cat_ident(&task.actions[proto.action].name.to_lowercase());
+        let name = rule_names.fresh(&base);
+        let mut gen_names = Names::new();
+        for o in schema.obs() {
+            gen_names.reserve(schema.ob_name(o));
+        }
+        let gens: Vec<String> = proto.vars.iter().map(|v| gen_names.fresh(&cat_ident(&v.name))).collect();
+        rules.push(build_rule(task, &layout, &schema, &proto, &name, &gens));
+        infos.push(RuleInfo { proto, name, gens });
+    }
+
+    // The goal: its objects (pinned to their labels) and atoms; each negative atom a
+    // forbidden extension.
+    let mut goal = build_goal(task, &layout, &schema);
+    if identify_objects {
+        pin_every_object(task, &layout, &mut goal);
+    }
+    let mut problem = Problem::new(schema, init, rules, goal).expect("the translation builds a valid problem");
+    for (i, info) in infos.iter().enumerate() {
+        let mut order: Vec<String> = Vec::new();
+        for v in info.proto.param_vars.iter().copied().chain(0..info.proto.vars.len()) {
+            if !order.contains(&info.gens[v]) {
+                order.push(info.gens[v].clone());
+            }
+        }
+        problem = problem.with_generator_order(i, order).expect("generators are labelled");
+    }
+    Translated { problem, layout, rules: infos }
+}
+
+/// Makes every object's name a label that identifies states: a forbidden extension of the
+/// goal that pins every object and can never match (it asks for two distinct elements with
+/// one object's name in one table), so the goal means what it meant, and the planner, which
+/// identifies states up to isomorphisms that respect the goal's pins, treats states as sets of
+/// facts about named objects, as PDDL does (PDDL.md, "Identity of states").
+fn pin_every_object(task: &NTask, layout: &Layout, goal: &mut Goal) {
+    let mut f = goal.pattern.clone();
+    let mut pins = goal.pins.clone();
+    let pinned: std::collections::HashSet<&str> = goal.pins.iter().map(|p| p.label.as_str()).collect();
+    let mut first: Option<(ObId, String)> = None;
+    for obj in &task.objects {
+        if pinned.contains(obj.name.as_str()) {
+            continue;
+        }
+        let e = add_object(task, layout, &mut f, &obj.types, Some(&obj.name));
+        for &t in &layout.kept_order {
+            if e[t] != UNDEF {
+                let ob = layout.type_ob[t].expect("kept");
+                pins.push(Pin { ob, part: e[t], label: obj.name.clone() });
+                first.get_or_insert((ob, obj.name.clone()));
+            }
+        }
+    }
+    let Some((ob, name)) = first else { return };
+    // The impossible part: a second element of the same table with the same name.
+    let twin = f.add_part(ob);
+    for &h in f.schema().clone().homs_out(ob) {
+        let to = f.subpart(f.parts(ob).find(|&p| f.label(ob, p) == Some(name.as_str())).expect("added"), h);
+        f.set_subpart(twin, h, to);
+    }
+    f.set_label(ob, twin, Some(Arc::from(name.as_str())));
+    pins.push(Pin { ob, part: twin, label: name });
+    goal.forbid.push(Forbid { map: prefix_map(&goal.pattern), pattern: f, pins });
+}
+
+/// The most specific type that is an ancestor of every alternative (`object` at worst).
+fn common_ancestor(task: &NTask, alts: &[usize]) -> usize {
+    if let [t] = alts {
+        return *t;
+    }
+    let n = task.types.len();
+    let cands: Vec<usize> = (0..n).filter(|&u| alts.iter().all(|&a| task.is_subtype(a, u))).collect();
+    cands.iter().copied().find(|&u| !cands.iter().any(|&v| v != u && task.is_subtype(v, u))).unwrap_or(0)
+}
+
+/// The most specific kept type that objects of both type sets have, if any.
+pub(crate) fn common_kept(task: &NTask, kept: &[bool], a: &[usize], b: &[usize]) -> Option<usize> {
+    let (ca, cb) = (task.closure(a), task.closure(b));
+    (0..task.types.len())
+        .filter(|&t| kept[t] && ca[t] && cb[t])
+        .max_by_key(|&t| (task.ancestors[t].iter().filter(|&&x| x).count(), std::cmp::Reverse(t)))
+}
+
+/// The kept parents of a kept type: its nearest kept strict ancestors.
+fn kept_parents(task: &NTask, kept: &[bool], t: usize) -> Vec<usize> {
+    let anc: Vec<usize> = (0..task.types.len()).filter(|&u| u != t && kept[u] && task.is_subtype(t, u)).collect();
+    anc.iter().copied().filter(|&u| !anc.iter().any(|&v| v != u && task.is_subtype(v, u))).collect()
+}
+
+/// Adds the elements of an object (or pattern variable) of the given types: one per kept type
+/// it has, joined by the is-a morphisms; returns the element per type (`UNDEF` elsewhere).
+fn add_object(task: &NTask, layout: &Layout, x: &mut CSet, types: &[usize], label: Option<&str>) -> Vec<Part> {
+    let has = task.closure(types);
+    let mut e = vec![UNDEF; task.types.len()];
+    for &t in &layout.kept_order {
+        if has[t] {
+            let ob = layout.type_ob[t].expect("kept");
+            e[t] = x.add_part(ob);
+            if let Some(l) = label {
+                x.set_label(ob, e[t], Some(Arc::from(l)));
+            }
+        }
+    }
+    for &t in &layout.kept_order {
+        if has[t] {
+            for &(q, h) in &layout.isa[t] {
+                x.set_subpart(e[t], h, e[q]);
+            }
+        }
+    }
+    e
+}
+
+/// Adds a fact `a` over variables whose elements are `elems` (`unit` is the unit element,
+/// for a nullary predicate).
+fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>], unit: Part) {
+    let f = x.add_part(layout.pred_ob[a.pred].expect("used predicate"));
+    for (k, &v) in a.args.iter().enumerate() {
+        x.set_subpart(f, layout.legs[a.pred][k], elems[v][layout.leg_type[a.pred][k]]);
+    }
+    if a.args.is_empty() {
+        x.set_subpart(f, layout.legs[a.pred][0], unit);
+    }
+}
+
+/// The inclusion of `small` into `big`, where `big` was built by adding parts after `small`'s.
+fn prefix_map(small: &CSet) -> Morphism {
+    let s = small.schema();
+    Morphism {
+        components: s.obs().map(|o| small.parts(o).collect()).collect(),
+        var_components: s.attrtypes().map(|_| Vec::new()).collect(),
+    }
+}
+
+/// One rule: `I` = variables, markers, kept then deleted facts; `K` = `I` without the
+/// deleted facts; `O` = `K` plus the added facts; one negative condition per negative atom.
+fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, name: &str, gens: &[String]) -> Rule {
+    let mut k = CSet::new(schema.clone());
+    let nullary = p.pre.iter().chain(&p.add).chain(&p.neg).any(|a| a.args.is_empty());
+    let unit = match (nullary, layout.unit) {
+        (true, Some(u)) => k.add_part(u),
+        _ => UNDEF,
+    };
+    let mut elems: Vec<Vec<Part>> = Vec::new();
+    for (v, var) in p.vars.iter().enumerate() {
+        let e = add_object(task, layout, &mut k, &var.types, None);
+        let t = layout.main_type(task, &var.types).expect("variable types are kept");
+        let ob = layout.type_ob[t].expect("kept");
+        k.set_label(ob, e[t], Some(Arc::from(gens[v].as_str())));
+        if let Some(c) = var.constant {
+            let (mob, h, mt) = layout.marker[c].expect("constants of rules have markers");
+            let m = k.add_part(mob);
+            k.set_subpart(m, h, e[mt]);
+        }
+        elems.push(e);
+    }
+    let kept: Vec<&NAtom<usize>> = p.pre.iter().filter(|a| !p.del.contains(a)).collect();
+    for a in &kept {
+        add_fact(layout, &mut k, a, &elems, unit);
+    }
+    let mut lhs = k.clone();
+    for a in &p.del {
+        add_fact(layout, &mut lhs, a, &elems, unit);
+    }
+    let mut rhs = k.clone();
+    for a in &p.add {
+        add_fact(layout, &mut rhs, a, &elems, unit);
+    }
+    let l = prefix_map(&k);
+    let r = prefix_map(&k);
+    let mut rule = Rule::new(name, lhs.clone(), k, rhs, l, r).expect("the translation builds natural, monic spans");
+    rule.cost = p.cost;
+    // Objects may coincide; facts may too, where the identification condition allows.
+    rule.monic = ObSet::None;
+    let mut monic: Vec<ObId> = Vec::new();
+    let mut forbidden: Vec<(ObId, Part, Part)> = Vec::new();
+    for &(a, b) in &p.neq {
+        let kept_types: Vec<bool> = layout.type_ob.iter().map(Option::is_some).collect();
+        let t = common_kept(task, &kept_types, &p.vars[a].types, &p.vars[b].types).expect("a common table is kept");
+        let ob = layout.type_ob[t].expect("kept");
+        if !monic.contains(&ob) {
+            monic.push(ob);
+        }
+        forbidden.push((ob, elems[a][t], elems[b][t]));
+    }
+    if !monic.is_empty() {
+        for &ob in &monic {
+            let n = lhs.n_parts(ob);
+            for x in 0..n {
+                for y in x + 1..n {
+                    if !forbidden.iter().any(|&(o, a, b)| o == ob && ((a, b) == (x, y) || (a, b) == (y, x))) {
+                        rule.shared.push((ob, x, y));
+                    }
+                }
+            }
+        }
+        rule.monic = ObSet::Some(monic);
+    }
+    for a in &p.neg {
+        let mut n = lhs.clone();
+        add_fact(layout, &mut n, a, &elems, unit);
+        let map = prefix_map(&lhs);
+        rule.add_nac_with_monic(n, map, ObSet::None).expect("the inclusion is natural");
+    }
+    rule
+}
+
+/// The goal pattern: each goal object's elements (those its atoms' legs need), pinned to its
+/// name, and the positive atoms; each negative atom a forbidden extension.
+fn build_goal(task: &NTask, layout: &Layout, schema: &Arc<Schema>) -> Goal {
+    let mut need_types: Vec<Vec<usize>> = vec![Vec::new(); task.objects.len()];
+    for a in task.goal_pos.iter().chain(&task.goal_neg) {
+        for (k, &o) in a.args.iter().enumerate() {
+            need_types[o].push(layout.leg_type[a.pred][k]);
+        }
+    }
+    let need = |o: usize, x: &mut CSet, pins: &mut Vec<Pin>, elems: &mut Vec<Option<Vec<Part>>>| {
+        if elems[o].is_none() {
+            let name = &task.objects[o].name;
+            let e = add_object(task, layout, x, &minimal_types(task, &need_types[o]), Some(name));
+            for &t in &layout.kept_order {
+                if e[t] != UNDEF {
+                    pins.push(Pin { ob: layout.type_ob[t].expect("kept"), part: e[t], label: name.clone() });
+                }
+            }
+            elems[o] = Some(e);
+        }
+    };
+    let mut g = CSet::new(schema.clone());
+    let nullary = task.goal_pos.iter().chain(&task.goal_neg).any(|a| a.args.is_empty());
+    let unit = match (nullary, layout.unit) {
+        (true, Some(u)) => g.add_part(u),
+        _ => UNDEF,
+    };
+    let fact = |x: &mut CSet, a: &NAtom<usize>, elems: &[Option<Vec<Part>>]| {
+        let f = x.add_part(layout.pred_ob[a.pred].expect("used predicate"));
+        for (k, &o) in a.args.iter().enumerate() {
+            let e = elems[o].as_ref().expect("goal objects are added first");
+            x.set_subpart(f, layout.legs[a.pred][k], e[layout.leg_type[a.pred][k]]);
+        }
+        if a.args.is_empty() {
+            x.set_subpart(f, layout.legs[a.pred][0], unit);
+        }
+    };
+    let mut pins = Vec::new();
+    let mut elems: Vec<Option<Vec<Part>>> = vec![None; task.objects.len()];
+    for a in &task.goal_pos {
+        for &o in &a.args {
+            need(o, &mut g, &mut pins, &mut elems);
+        }
+    }
+    for a in &task.goal_pos {
+        fact(&mut g, a, &elems);
+    }
+    let mut forbid = Vec::new();
+    for a in &task.goal_neg {
+        let mut f = g.clone();
+        let mut fpins = pins.clone();
+        let mut felems = elems.clone();
+        for &o in &a.args {
+            need(o, &mut f, &mut fpins, &mut felems);
+        }
+        fact(&mut f, a, &felems);
+        forbid.push(Forbid { map: prefix_map(&g), pattern: f, pins: fpins });
+    }
+    if task.goal_false {
+        // Every match of the goal extends to itself: the goal never holds.
+        forbid.push(Forbid { map: prefix_map(&g), pattern: g.clone(), pins: pins.clone() });
+    }
+    Goal { pattern: g, pins, forbid }
+}

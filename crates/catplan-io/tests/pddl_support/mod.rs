@@ -1,0 +1,119 @@
+//! Shared helpers of the PDDL tests: the IPC instances, and the outside truth (VAL's
+//! `Validate`, Fast Downward) found through `CATPLAN_VALIDATE` and `CATPLAN_FAST_DOWNWARD`.
+//! Without those variables the checks that need them print a loud note and are skipped, so
+//! that `cargo test` works offline; CI sets them (`.ci/install-val.sh`).
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::sync::atomic::{AtomicUsize, Ordering};
+
+/// The IPC instances of catplan-pddl's tests.
+pub fn data_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../catplan-pddl/tests/data")
+}
+
+/// `(domain, problem stem, optimal cost)` for every instance of `tests/data/pddl_optimal.json`.
+pub fn instances() -> Vec<(String, String, u64)> {
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/pddl_optimal.json"))
+        .expect("pddl_optimal.json");
+    let v: serde_json::Value = serde_json::from_str(&text).expect("valid JSON");
+    v["optimal_cost"]
+        .as_object()
+        .expect("an object")
+        .iter()
+        .map(|(k, c)| {
+            let (d, p) = k.split_once('/').expect("domain/problem");
+            (d.to_string(), p.to_string(), c.as_u64().expect("a cost"))
+        })
+        .collect()
+}
+
+/// The paths of an instance's domain and problem files.
+pub fn paths(domain: &str, problem: &str) -> (PathBuf, PathBuf) {
+    let d = data_dir().join(domain);
+    (d.join("domain.pddl"), d.join(format!("{problem}.pddl")))
+}
+
+/// The texts of an instance's domain and problem files.
+pub fn texts(domain: &str, problem: &str) -> (String, String) {
+    let (d, p) = paths(domain, problem);
+    (std::fs::read_to_string(d).expect("domain"), std::fs::read_to_string(p).expect("problem"))
+}
+
+fn tool(var: &str, what: &str) -> Option<PathBuf> {
+    match std::env::var_os(var) {
+        Some(p) if !p.is_empty() => {
+            let p = PathBuf::from(p);
+            assert!(p.exists(), "{var}={} does not exist", p.display());
+            Some(p)
+        }
+        _ => {
+            eprintln!(
+                "\n*** NOTE: {var} is not set: {what} is NOT checked in this run. ***\n*** Run `bash .ci/install-val.sh` and export the variables it prints to check it. ***\n"
+            );
+            None
+        }
+    }
+}
+
+/// VAL's `Validate`, if `CATPLAN_VALIDATE` names it.
+pub fn validate_tool() -> Option<PathBuf> {
+    tool("CATPLAN_VALIDATE", "the validity of plans under VAL")
+}
+
+/// Fast Downward's driver, if `CATPLAN_FAST_DOWNWARD` names it.
+pub fn fast_downward_tool() -> Option<PathBuf> {
+    tool("CATPLAN_FAST_DOWNWARD", "the optimal costs against Fast Downward")
+}
+
+/// A fresh scratch file path.
+pub fn scratch(name: &str) -> PathBuf {
+    static N: AtomicUsize = AtomicUsize::new(0);
+    let dir = std::env::temp_dir().join(format!("catplan-pddl-tests-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    dir.join(format!("{}-{name}", N.fetch_add(1, Ordering::SeqCst)))
+}
+
+/// Runs `Validate -v domain problem plan`; `Ok` if VAL says the plan is valid.
+pub fn val_check(validate: &Path, domain: &Path, problem: &Path, plan: &str) -> Result<(), String> {
+    let plan_path = scratch("plan.txt");
+    std::fs::write(&plan_path, plan).expect("write plan");
+    let out = Command::new(validate).arg("-v").arg(domain).arg(problem).arg(&plan_path).output().expect("run Validate");
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    if out.status.success() && stdout.contains("Plan valid") {
+        Ok(())
+    } else {
+        Err(format!(
+            "VAL rejects the plan:\n{plan}\n--- VAL says ---\n{stdout}\n{}",
+            String::from_utf8_lossy(&out.stderr)
+        ))
+    }
+}
+
+/// Runs Fast Downward with `--search astar(blind())`; returns the cost of its plan.
+pub fn fd_optimal_cost(fd: &Path, domain: &Path, problem: &Path) -> u64 {
+    let plan_path = scratch("fd-plan.txt");
+    let dir = plan_path.parent().expect("dir").to_path_buf();
+    let python = std::env::var("CATPLAN_PYTHON").unwrap_or_else(|_| "python3".into());
+    let out = Command::new(python)
+        .current_dir(&dir)
+        .arg(fd)
+        .arg("--plan-file")
+        .arg(&plan_path)
+        .arg(domain)
+        .arg(problem)
+        .arg("--search")
+        .arg("astar(blind())")
+        .output()
+        .expect("run Fast Downward");
+    let plan = std::fs::read_to_string(&plan_path).unwrap_or_else(|_| {
+        panic!(
+            "Fast Downward wrote no plan:\n{}\n{}",
+            String::from_utf8_lossy(&out.stdout),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    let line = plan.lines().find(|l| l.starts_with("; cost = ")).expect("a cost line");
+    line["; cost = ".len()..].split_whitespace().next().expect("a number").parse().expect("an integer")
+}
