@@ -100,7 +100,7 @@ impl GoalChecker {
 
     /// How many of the goal's atoms do not embed in `x` on their own. An atom is an unpinned
     /// top part of the goal pattern with the pinned top parts it shares parts with (see
-    /// [`goal_atoms`]); a top part is one nothing else in the pattern points at, and an atom
+    /// `goal_atoms`); a top part is one nothing else in the pattern points at, and an atom
     /// holds everything its parts point to. Each is checked separately, respecting pins.
     pub fn unsatisfied_atoms(&self, x: &CSet) -> usize {
         self.atoms.iter().filter(|p| p.run(x, &[], None, &mut |_| ControlFlow::Break(())).is_continue()).count()
