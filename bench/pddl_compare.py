@@ -20,8 +20,9 @@ geometric mean over commonly solved problems of catplan-best's time / the peer's
 Problem sets: IPC generators at growing sizes, and the Taskography problems in
 ../shared/benchmarks/taskography (scrub and tiny1 sets first).
 
-Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2300] [--taskography 8]
-                                     [--sets ipc,taskography] [--out bench/PDDL_RESULTS.md]
+Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2200] [--taskography 6]
+                                     [--sets ipc,taskography] [--planners a,b,...]
+                                     [--blind-on-taskography] [--out bench/PDDL_RESULTS.md]
 The whole harness stops starting new runs when the budget (seconds) is spent; the runs left
 out are listed as such. Not part of CI.
 """
@@ -123,17 +124,22 @@ def generate_ipc(work):
     return problems
 
 
+TASKOGRAPHY_SETS = ("taskographyv2tiny1", "taskographyv2tiny10scrub")
+# Blind searches cannot solve Taskography problems in a minute: they are not run there.
+BLIND = ("catplan-bfs", "fd-blind")
+
+
 def taskography_problems(n):
+    """Problem i of each set in turn (tiny1, scrub), so a budget cut leaves both sets measured."""
     problems = []
-    for s in ("taskographyv2tiny10scrub", "taskographyv2tiny1"):
-        d = os.path.join(TASKOGRAPHY, s)
-        if not os.path.isdir(d):
-            print(f"note: {d} not found; Taskography left out", file=sys.stderr)
-            continue
-        for i in range(n):
+    for i in range(n):
+        for s in TASKOGRAPHY_SETS:
+            d = os.path.join(TASKOGRAPHY, s)
             p = os.path.join(d, f"problem{i}.pddl")
             if os.path.exists(p):
                 problems.append((s, os.path.join(d, "domain.pddl"), p))
+    if not problems:
+        print(f"note: no Taskography problems under {TASKOGRAPHY}; left out", file=sys.stderr)
     return problems
 
 
@@ -195,6 +201,9 @@ def run_planner(name, tools, runner, domain, problem, limit, work):
         ex = re.findall(r"(\d+) Nodes expanded", out)
         res.update(solved=os.path.exists(plan), expanded=int(ex[-1]) if ex else None)
     res["time"] = t
+    if not res["solved"] and "note" not in res and t < limit:
+        last = [l for l in out.strip().splitlines() if l.strip()][-1:] or [f"exit code {code}"]
+        res["note"] = last[0][:160].replace("|", "/")
     if res["solved"] and t > limit:
         res["solved"] = False
         res["note"] = "over the time limit"
@@ -227,13 +236,18 @@ def report(results, args, skipped, elapsed):
         rs = [r for r in results if r["set"] == d]
         cells = []
         for p in PLANNERS:
+            ran = sum(1 for r in rs if p in r["runs"])
             solved = sum(1 for r in rs if r["runs"].get(p, {}).get("solved"))
-            ratios = [r["runs"]["catplan-best"]["time"] / r["runs"][p]["time"] for r in rs
+            ratios = [max(r["runs"]["catplan-best"]["time"], 1e-3) / max(r["runs"][p]["time"], 1e-3) for r in rs
                       if r["runs"].get(p, {}).get("solved") and r["runs"].get("catplan-best", {}).get("solved")]
             g = geomean(ratios)
-            cells.append(f"{solved}/{len(rs)}" + (f" (×{g:.2g})" if g is not None and p != "catplan-best" else ""))
+            if ran == 0:
+                cells.append("–")
+                continue
+            cells.append(f"{solved}/{ran}" + (f" (×{g:.2g})" if g is not None and p != "catplan-best" else ""))
         lines.append(f"| {d} | {len(rs)} | " + " | ".join(cells) + " |")
-    lines += ["", "Cells: coverage, and in parentheses the time ratio catplan-best / peer.", ""]
+    lines += ["", "Cells: problems solved / problems run (– not run), and in parentheses the time ratio "
+              "catplan-best / peer.", ""]
     lines += ["## Per problem", "", "| problem | planner | solved | length | VAL | time (s) | expanded |",
               "|---|---|---|---|---|---|---|"]
     for r in results:
@@ -254,8 +268,9 @@ def report(results, args, skipped, elapsed):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--time-limit", type=float, default=60)
-    ap.add_argument("--budget", type=float, default=2300, help="seconds for the whole harness")
-    ap.add_argument("--taskography", type=int, default=8, help="problems per Taskography set")
+    ap.add_argument("--budget", type=float, default=2200, help="seconds for the runs (set-up not counted)")
+    ap.add_argument("--taskography", type=int, default=6, help="problems per Taskography set")
+    ap.add_argument("--blind-on-taskography", action="store_true", help="also run the blind searches there")
     ap.add_argument("--sets", default="ipc,taskography")
     ap.add_argument("--planners", default=",".join(PLANNERS))
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "PDDL_RESULTS.md"))
@@ -280,6 +295,8 @@ def main():
         for p in planners:
             if time.perf_counter() - start > args.budget:
                 skipped.append(f"{set_name}/{name}:{p}")
+                continue
+            if set_name.startswith("taskography") and p in BLIND and not args.blind_on_taskography:
                 continue
             # A planner that failed the previous, smaller problem of this set is not retried.
             prev = [r for r in results if r["set"] == set_name]

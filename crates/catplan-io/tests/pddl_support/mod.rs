@@ -93,8 +93,11 @@ pub fn val_check(validate: &Path, domain: &Path, problem: &Path, plan: &str) -> 
 
 /// Runs Fast Downward with `--search astar(blind())`; returns the cost of its plan.
 pub fn fd_optimal_cost(fd: &Path, domain: &Path, problem: &Path) -> u64 {
-    let plan_path = scratch("fd-plan.txt");
-    let dir = plan_path.parent().expect("dir").to_path_buf();
+    // A directory of its own: Fast Downward writes `output.sas` into its working directory,
+    // and tests run in parallel.
+    let dir = scratch("fd");
+    std::fs::create_dir_all(&dir).expect("fd dir");
+    let plan_path = dir.join("plan.txt");
     let python = std::env::var("CATPLAN_PYTHON").unwrap_or_else(|_| "python3".into());
     let out = Command::new(python)
         .current_dir(&dir)
