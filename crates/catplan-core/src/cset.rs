@@ -407,7 +407,7 @@ impl CSet {
 impl PartialEq for CSet {
     /// Equality of the tables as stored (same ids), not isomorphism; labels are ignored.
     fn eq(&self, other: &CSet) -> bool {
-        *self.schema == *other.schema
+        (Arc::ptr_eq(&self.schema, &other.schema) || *self.schema == *other.schema)
             && self.n_parts == other.n_parts
             && self.n_vars == other.n_vars
             && self.homs == other.homs

@@ -79,6 +79,67 @@ pub fn colours(x: &CSet, labels: bool) -> Colours {
     col
 }
 
+/// Colours parts in one pass from what identifies them without looking back: type, label (if
+/// `labels`), attribute values (variables all look alike) and the colours of the parts they
+/// point to, types visited codomains first. Returns `None` when the schema's morphisms form a
+/// cycle or two parts of one type get one colour; then [`colours`]' refinement is needed.
+/// Where it succeeds (states whose objects are named and whose facts are relations between
+/// them) it is cheaper than refinement and gives the same verdicts: the colouring is
+/// discrete, so at most one bijection can be an isomorphism.
+pub fn key_colours(x: &CSet, labels: bool) -> Option<Colours> {
+    let s = x.schema();
+    let mut col: Colours = vec![Vec::new(); s.n_obs()];
+    for &o in s.codomains_first()? {
+        let c: Vec<u64> = x
+            .parts(o)
+            .map(|p| {
+                hash_of(|h| {
+                    o.hash(h);
+                    if labels {
+                        x.label(o, p).hash(h);
+                    }
+                    for &a in s.attrs_of(o) {
+                        match x.attr(p, a) {
+                            Value::Var(_) => 0u8.hash(h),
+                            v => v.hash(h),
+                        }
+                    }
+                    for &hm in s.homs_out(o) {
+                        col[s.hom(hm).codom.idx()][x.subpart(p, hm) as usize].hash(h);
+                    }
+                })
+            })
+            .collect();
+        let mut sorted = c.clone();
+        sorted.sort_unstable();
+        if sorted.windows(2).any(|w| w[0] == w[1]) {
+            return None;
+        }
+        col[o.idx()] = c;
+    }
+    Some(col)
+}
+
+/// A hash of a colouring that ignores the order of parts (a sum of well-mixed colours per type),
+/// so it is the same for isomorphic C-sets.
+pub fn colour_sum_hash(x: &CSet, col: &Colours) -> u64 {
+    hash_of(|h| {
+        for c in col {
+            c.iter().fold(0u64, |acc, &v| acc.wrapping_add(mix(v))).hash(h);
+        }
+        for t in x.schema().attrtypes() {
+            x.n_vars(t).hash(h);
+        }
+    })
+}
+
+/// The splitmix64 finaliser: spreads every input bit over the output.
+fn mix(mut z: u64) -> u64 {
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58476d1ce4e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d049bb133111eb);
+    z ^ (z >> 31)
+}
+
 fn count_classes(col: &Colours) -> usize {
     col.iter()
         .map(|c| {

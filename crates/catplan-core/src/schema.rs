@@ -161,6 +161,9 @@ pub struct Schema {
     homs_in: Vec<Vec<HomId>>,
     /// Attributes carried by each object type.
     attrs_of: Vec<Vec<AttrId>>,
+    /// The object types ordered so that every morphism's codomain comes before its domain;
+    /// `None` when the morphisms form a cycle (set by [`SchemaBuilder::build`]).
+    codomains_first: Option<Vec<ObId>>,
 }
 
 impl Schema {
@@ -207,6 +210,11 @@ impl Schema {
     /// The uniqueness declarations.
     pub fn uniques(&self) -> &[Unique] {
         &self.uniques
+    }
+    /// The object types with every morphism's codomain before its domain, or `None` when the
+    /// morphisms form a cycle.
+    pub fn codomains_first(&self) -> Option<&[ObId]> {
+        self.codomains_first.as_deref()
     }
     /// The morphisms leaving `ob`.
     pub fn homs_out(&self, ob: ObId) -> &[HomId] {
@@ -519,7 +527,8 @@ impl SchemaBuilder {
     }
 
     /// Finishes the schema.
-    pub fn build(self) -> Schema {
+    pub fn build(mut self) -> Schema {
+        self.schema.codomains_first = codomains_first(&self.schema);
         self.schema
     }
 
@@ -535,6 +544,26 @@ impl SchemaBuilder {
             Ok(())
         }
     }
+}
+
+/// A topological order of the object types with each morphism's codomain before its domain,
+/// if the morphisms form no cycle.
+fn codomains_first(s: &Schema) -> Option<Vec<ObId>> {
+    let mut pending: Vec<usize> = s.obs().map(|o| s.homs_out(o).len()).collect();
+    let mut order: Vec<ObId> = s.obs().filter(|o| pending[o.idx()] == 0).collect();
+    let mut next = 0;
+    while next < order.len() {
+        let o = order[next];
+        next += 1;
+        for &h in s.homs_in(o) {
+            let d = s.hom(h).dom;
+            pending[d.idx()] -= 1;
+            if pending[d.idx()] == 0 {
+                order.push(d);
+            }
+        }
+    }
+    (order.len() == s.n_obs()).then_some(order)
 }
 
 /// Checks that a path's morphisms compose, starting from its start object.

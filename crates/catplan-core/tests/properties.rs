@@ -1,7 +1,8 @@
 //! Laws, checked on random small graphs: every homomorphism found is natural and the search
 //! finds exactly the natural maps (against brute force); pushouts have their universal
 //! property; inverses of isomorphisms are homomorphisms; the identity rule changes nothing up
-//! to isomorphism; the invariant hash and isomorphism test survive a random renumbering.
+//! to isomorphism; the invariant hash and isomorphism test survive a random renumbering; the
+//! one-pass key colours of named states agree with the isomorphism test.
 mod common;
 use catplan_core::*;
 use common::*;
@@ -84,6 +85,39 @@ proptest! {
         let inv = iso.inverse(&b).unwrap();
         prop_assert!(inv.check(&b, &a).is_ok());
         prop_assert_eq!(iso.compose(&inv), Morphism::identity(&a));
+    }
+
+    #[test]
+    fn key_colours_of_named_states_agree_with_isomorphism(x in arb_graph(4, 5), y in arb_graph(4, 5), perm_seed in any::<u64>()) {
+        use catplan_core::iso::{colour_sum_hash, key_colours};
+        let g = graph_schema();
+        // Vertices named by their ids, as PDDL names objects; edges are the facts.
+        let named = |n: u32, edges: &[(u32, u32)]| {
+            let mut a = graph(&g, n, edges);
+            let v = g.ob_by_name("V").unwrap();
+            for i in 0..n {
+                a.set_label(v, i, Some(std::sync::Arc::from(format!("v{i}").as_str())));
+            }
+            a
+        };
+        let a = named(x.0, &x.1);
+        let mut shuffled = x.1.clone();
+        let k = shuffled.len();
+        if k > 1 {
+            shuffled.rotate_left((perm_seed % k as u64) as usize);
+        }
+        let b = named(x.0, &shuffled);
+        let c = named(y.0, &y.1);
+        let parallel = |e: &[(u32, u32)]| { let mut v = e.to_vec(); v.sort(); v.windows(2).any(|w| w[0] == w[1]) };
+        // Discrete exactly when no two edges join the same named vertices.
+        prop_assert_eq!(key_colours(&a, true).is_some(), !parallel(&x.1));
+        if let (Some(ka), Some(kb)) = (key_colours(&a, true), key_colours(&b, true)) {
+            prop_assert_eq!(colour_sum_hash(&a, &ka), colour_sum_hash(&b, &kb));
+        }
+        if let (Some(ka), Some(kc)) = (key_colours(&a, true), key_colours(&c, true)) {
+            let same_hash = colour_sum_hash(&a, &ka) == colour_sum_hash(&c, &kc);
+            prop_assert_eq!(same_hash, is_isomorphic(&a, &c, true));
+        }
     }
 
     #[test]

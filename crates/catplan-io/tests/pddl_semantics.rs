@@ -213,8 +213,9 @@ fn states_are_identified_by_object_names_by_default() {
       (:init (ontable a) (clear a) (ontable b) (clear b) (handempty)) (:goal (holding a)))";
     let named = load(BLOCKS, p).unwrap();
     let symmetric = load_with(BLOCKS, p, &LoadOptions { identify_objects: false }).unwrap();
-    assert_eq!(named.problem.goal.pinned_labels().len(), 2);
-    assert_eq!(symmetric.problem.goal.pinned_labels().len(), 1);
+    assert!(named.problem.named_elements && !symmetric.problem.named_elements);
+    assert_eq!(named.problem.identifying_labels().len(), 2);
+    assert_eq!(symmetric.problem.identifying_labels().len(), 1);
     assert_eq!(solve(&named).cost, solve(&symmetric).cost);
 }
 

@@ -76,6 +76,10 @@ pub struct Problem {
     /// Per rule, the names of its precondition generators (kept, then deleted) in the order a
     /// plan prints them; empty means "kept then deleted, each by object type and id".
     pub generator_order: Vec<Vec<String>>,
+    /// Whether every label of the initial state names its element for good (PDDL's objects),
+    /// so that states with the same facts about differently named elements are different;
+    /// otherwise only the labels the goal pins tell states apart.
+    pub named_elements: bool,
 }
 
 /// Why a problem is malformed.
@@ -147,7 +151,7 @@ impl Problem {
     pub fn new(schema: Arc<Schema>, mut init: CSet, rules: Vec<Rule>, goal: Goal) -> Result<Problem, ProblemError> {
         name_implied_parts(&mut init);
         let generator_order = vec![Vec::new(); rules.len()];
-        let p = Problem { schema, init, rules, goal, generator_order };
+        let p = Problem { schema, init, rules, goal, generator_order, named_elements: false };
         p.check()?;
         Ok(p)
     }
@@ -168,6 +172,25 @@ impl Problem {
         }
         self.generator_order[rule] = names;
         Ok(self)
+    }
+
+    /// Makes every initial label identify its element ([`Problem::named_elements`]).
+    pub fn with_named_elements(mut self) -> Problem {
+        self.named_elements = true;
+        self
+    }
+
+    /// The labels that tell states apart: every initial label if elements are named, else
+    /// those the goal pins.
+    pub fn identifying_labels(&self) -> FxHashSet<Arc<str>> {
+        let mut labels = self.goal.pinned_labels();
+        if self.named_elements {
+            let s = &self.schema;
+            labels.extend(
+                s.obs().flat_map(|o| self.init.parts(o).filter_map(move |p| self.init.label_arc(o, p))).cloned(),
+            );
+        }
+        labels
     }
 
     /// The index of the rule with a name.

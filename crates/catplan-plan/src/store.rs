@@ -4,9 +4,11 @@
 //! states with the same hash are compared by an exact isomorphism test that respects labels.
 //! When the refined colours are all distinct (the usual case once labels pin things down) the
 //! test is a linear check of the one candidate bijection; otherwise the core's backtracking
-//! isomorphism search decides.
+//! isomorphism search decides. States whose parts are told apart by their labels and what
+//! they point to (named objects and the facts about them, as in PDDL) skip the refinement: one
+//! pass codomains first colours them discretely ([`key_colours`]).
 
-use catplan_core::iso::{colours, invariant_hash_of, Colours};
+use catplan_core::iso::{colour_sum_hash, colours, invariant_hash_of, key_colours, Colours};
 use catplan_core::{CSet, Part, Value};
 use rustc_hash::{FxHashMap, FxHasher};
 use serde::{Deserialize, Serialize};
@@ -107,8 +109,8 @@ impl StateStore {
     pub fn insert(&mut self, x: CSet) -> Lookup {
         let (hash, col) = match self.mode {
             Dedupe::Isomorphism => {
-                let col = colours(&x, true);
-                (invariant_hash_of(&x, &col), Some(col))
+                let col = Colouring::of(&x);
+                (col.hash(&x), Some(col))
             }
             Dedupe::Exact => (exact_hash(&x), None),
             Dedupe::Off => (0, None),
@@ -176,14 +178,50 @@ fn exact_hash(x: &CSet) -> u64 {
     h.finish()
 }
 
+/// A state's colours, from the one-pass keys where they tell all parts apart, else from
+/// refinement.
+#[derive(Clone, Debug)]
+struct Colouring {
+    colours: Colours,
+    /// Whether the colours are [`key_colours`].
+    keyed: bool,
+}
+
+impl Colouring {
+    fn of(x: &CSet) -> Colouring {
+        match key_colours(x, true) {
+            Some(colours) => Colouring { colours, keyed: true },
+            None => Colouring { colours: colours(x, true), keyed: false },
+        }
+    }
+
+    /// The invariant hash (whether a state's keys are discrete is itself invariant, so
+    /// isomorphic states take the same branch).
+    fn hash(&self, x: &CSet) -> u64 {
+        if self.keyed {
+            colour_sum_hash(x, &self.colours)
+        } else {
+            invariant_hash_of(x, &self.colours)
+        }
+    }
+}
+
 /// Whether `x` (with colours `cx`) and `y` are isomorphic respecting labels; the second value
 /// says whether the linear check of a discrete colouring decided it.
-fn isomorphic(x: &CSet, cx: &Colours, y: &CSet) -> (bool, bool) {
+fn isomorphic(x: &CSet, cx: &Colouring, y: &CSet) -> (bool, bool) {
     let s = x.schema();
     if s.obs().any(|o| x.n_parts(o) != y.n_parts(o)) || s.attrtypes().any(|t| x.n_vars(t) != y.n_vars(t)) {
         return (false, true);
     }
-    let cy = colours(y, true);
+    let cy = if cx.keyed {
+        match key_colours(y, true) {
+            Some(c) => c,
+            None => return (false, true),
+        }
+    } else {
+        colours(y, true)
+    };
+    let cx = &cx.colours;
     // Colour classes must agree as multisets.
     let mut discrete = true;
     let mut perm: Vec<Vec<Part>> = Vec::with_capacity(s.n_obs());

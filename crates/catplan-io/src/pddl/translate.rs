@@ -256,11 +256,12 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
 
     // The goal: its objects (pinned to their labels) and atoms; each negative atom a
     // forbidden extension.
-    let mut goal = build_goal(task, &layout, &schema);
-    if identify_objects {
-        pin_every_object(task, &layout, &mut goal);
-    }
+    let goal = build_goal(task, &layout, &schema);
     let mut problem = Problem::new(schema, init, rules, goal).expect("the translation builds a valid problem");
+    if identify_objects {
+        // States are sets of facts about named objects, as in PDDL (PDDL.md, "Identity of states").
+        problem = problem.with_named_elements();
+    }
     for (i, info) in infos.iter().enumerate() {
         let mut order: Vec<String> = Vec::new();
         for v in info.proto.param_vars.iter().copied().chain(0..info.proto.vars.len()) {
@@ -271,41 +272,6 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
         problem = problem.with_generator_order(i, order).expect("generators are labelled");
     }
     Translated { problem, layout, rules: infos }
-}
-
-/// Makes every object's name a label that identifies states: a forbidden extension of the
-/// goal that pins every object and can never match (it asks for two distinct elements with
-/// one object's name in one table), so the goal means what it meant, and the planner, which
-/// identifies states up to isomorphisms that respect the goal's pins, treats states as sets of
-/// facts about named objects, as PDDL does (PDDL.md, "Identity of states").
-fn pin_every_object(task: &NTask, layout: &Layout, goal: &mut Goal) {
-    let mut f = goal.pattern.clone();
-    let mut pins = goal.pins.clone();
-    let pinned: std::collections::HashSet<&str> = goal.pins.iter().map(|p| p.label.as_str()).collect();
-    let mut first: Option<(ObId, String)> = None;
-    for obj in &task.objects {
-        if pinned.contains(obj.name.as_str()) {
-            continue;
-        }
-        let e = add_object(task, layout, &mut f, &obj.types, Some(&obj.name));
-        for &t in &layout.kept_order {
-            if e[t] != UNDEF {
-                let ob = layout.type_ob[t].expect("kept");
-                pins.push(Pin { ob, part: e[t], label: obj.name.clone() });
-                first.get_or_insert((ob, obj.name.clone()));
-            }
-        }
-    }
-    let Some((ob, name)) = first else { return };
-    // The impossible part: a second element of the same table with the same name.
-    let twin = f.add_part(ob);
-    for &h in f.schema().clone().homs_out(ob) {
-        let to = f.subpart(f.parts(ob).find(|&p| f.label(ob, p) == Some(name.as_str())).expect("added"), h);
-        f.set_subpart(twin, h, to);
-    }
-    f.set_label(ob, twin, Some(Arc::from(name.as_str())));
-    pins.push(Pin { ob, part: twin, label: name });
-    goal.forbid.push(Forbid { map: prefix_map(&goal.pattern), pattern: f, pins });
 }
 
 /// The most specific type that is an ancestor of every alternative (`object` at worst).

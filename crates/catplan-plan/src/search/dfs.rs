@@ -27,7 +27,7 @@ pub(crate) fn search(
     let mut budget = Budget::new(&config.limits);
     let succ = Successors::new(&problem.rules);
     let goal = GoalChecker::new(&problem.goal);
-    let pinned = problem.goal.pinned_labels();
+    let pinned = problem.identifying_labels();
     let init = keep_labels(&problem.init, &pinned);
     let mut stats = Stats::default();
     let mut stack: Vec<Frame> = Vec::new();

@@ -280,7 +280,7 @@ pub(crate) struct Engine<'p, 'c> {
     pub(crate) stats: Stats,
     pub(crate) budget: Budget,
     progress: &'c mut dyn FnMut(&Progress),
-    /// The labels that identify states: those the goal pins.
+    /// The labels that identify states ([`Problem::identifying_labels`]).
     pinned: FxHashSet<Arc<str>>,
 }
 
@@ -294,7 +294,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         let budget = Budget::new(&config.limits);
         let succ = Successors::new(&problem.rules);
         let goal = GoalChecker::new(&problem.goal);
-        let pinned = problem.goal.pinned_labels();
+        let pinned = problem.identifying_labels();
         let init = keep_labels(&problem.init, &pinned);
         let heuristic = Heuristic::new(heuristic, problem, &init, &succ)?;
         let mut store = StateStore::new(config.dedupe);
@@ -449,6 +449,11 @@ impl<'p, 'c> Engine<'p, 'c> {
         let store = &self.store;
         self.budget.sample_memory(|| store.approx_bytes() as u64);
         fill_times(&mut self.stats, &self.budget);
+        // Freeing millions of stored states takes a noticeable share of a search's time;
+        // nobody waits for it (a program that exits right away does not free them at all).
+        let garbage = (self.store, self.nodes, self.facts);
+        // (If no thread can be started, the closure and the states are dropped right here.)
+        let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
         Ok(SearchResult {
             status,
             limit,
