@@ -48,64 +48,80 @@ impl Tracker {
     }
 }
 
+/// Prefix sums of a C-set's table sizes: where each object type's parts start when all parts
+/// are numbered in one sequence, type by type.
+fn offsets(x: &CSet) -> Vec<usize> {
+    let mut n = 0;
+    x.schema()
+        .obs()
+        .map(|o| {
+            let at = n;
+            n += x.n_parts(o) as usize;
+            at
+        })
+        .collect()
+}
+
 /// Rewrites `x` at `m` (the gluing conditions must already hold).
 pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, RewriteError> {
     let schema = x.schema().clone();
     let s = &*schema;
     let mut h = x;
     let mut tr = Tracker::default();
-    // Follow the images of the glue K through the removals.
-    let k_slots: Vec<Vec<usize>> =
-        s.obs().map(|o| rule.glue.parts(o).map(|k| tr.track(o, m.at(o, rule.l.at(o, k)))).collect()).collect();
-    // The pushout complement: delete m(L \ l(K)), detaching first, then largest id first.
-    let mut deleted = Vec::new();
+    // Follow the images of the glue K through the removals: K part `k` of `o` is slot
+    // `k_off[o] + k`.
+    let k_off = offsets(&rule.glue);
     for o in s.obs() {
-        let mut dels: Vec<Part> = rule.lhs.parts(o).filter(|&p| !rule.is_kept(o, p)).map(|p| m.at(o, p)).collect();
-        dels.sort_unstable();
-        dels.dedup();
-        for &d in &dels {
-            for &hm in s.homs_out(o) {
-                h.set_subpart(d, hm, UNDEF);
-            }
-            deleted.push((o, d));
+        for k in rule.glue.parts(o) {
+            tr.track(o, m.at(o, rule.l.at(o, k)));
         }
     }
-    for o in s.obs().rev() {
-        let mut dels: Vec<Part> = deleted.iter().filter(|(ob, _)| *ob == o).map(|&(_, d)| d).collect();
-        dels.sort_unstable_by(|a, b| b.cmp(a));
-        for d in dels {
-            tr.remove(&mut h, o, d);
+    // The pushout complement: delete m(L \ l(K)), detaching first, then largest id first
+    // (types in reverse order).
+    let mut deleted: Vec<(ObId, Part)> = s
+        .obs()
+        .flat_map(|o| rule.lhs.parts(o).filter(move |&p| !rule.is_kept(o, p)).map(move |p| (o, m.at(o, p))))
+        .collect();
+    deleted.sort_unstable();
+    deleted.dedup();
+    for &(o, d) in &deleted {
+        for &hm in s.homs_out(o) {
+            h.set_subpart(d, hm, UNDEF);
         }
+    }
+    for &(o, d) in deleted.iter().rev() {
+        tr.remove(&mut h, o, d);
     }
     // The pushout: each R part is the glued image of its K preimages, or new.
+    let r_off = offsets(&rule.rhs);
+    let mut r_slots: Vec<Option<usize>> = vec![None; rule.rhs.size()];
     let mut merged = Vec::new();
-    let mut r_slots: Vec<Vec<Option<usize>>> = Vec::new();
     for o in s.obs() {
-        let mut row = Vec::new();
         for p in rule.rhs.parts(o) {
-            let pre: Vec<usize> =
-                rule.glue.parts(o).filter(|&k| rule.r.at(o, k) == p).map(|k| k_slots[o.idx()][k as usize]).collect();
-            row.push(pre.first().copied());
-            for &other in pre.iter().skip(1) {
-                let (into, from) = (tr.get(pre[0]), tr.get(other));
+            let mut pre = rule.glue.parts(o).filter(|&k| rule.r.at(o, k) == p).map(|k| k_off[o.idx()] + k as usize);
+            let Some(first) = pre.next() else { continue };
+            r_slots[r_off[o.idx()] + p as usize] = Some(first);
+            for other in pre {
+                let (into, from) = (tr.get(first), tr.get(other));
                 if from != into {
                     merge_attrs(&mut h, o, from, into)?;
-                    merged.push((o, x_id(rule, m, o, other, &k_slots), x_id(rule, m, o, pre[0], &k_slots)));
+                    let k_id = |slot: usize| x_id(rule, m, o, slot - k_off[o.idx()]);
+                    merged.push((o, k_id(other), k_id(first)));
                     tr.merge(&mut h, o, from, into);
                 }
             }
         }
-        r_slots.push(row);
     }
     let mut added_slots = Vec::new();
     let n_vars: Vec<u32> = s.attrtypes().map(|t| h.n_vars(t)).collect();
     for o in s.obs() {
         for p in rule.rhs.parts(o) {
-            if r_slots[o.idx()][p as usize].is_none() {
+            let r = &mut r_slots[r_off[o.idx()] + p as usize];
+            if r.is_none() {
                 let id = h.add_part(o);
                 let slot = tr.track(o, id);
-                r_slots[o.idx()][p as usize] = Some(slot);
-                added_slots.push(slot);
+                *r = Some(slot);
+                added_slots.push((slot, p));
             }
         }
     }
@@ -114,19 +130,19 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
     for t in s.attrtypes() {
         h.set_n_vars(t, n_vars[t.idx()]);
     }
-    let r_img = |tr: &Tracker, o: ObId, p: Part| tr.get(r_slots[o.idx()][p as usize].expect("every R part placed"));
-    for &slot in &added_slots {
+    let r_slot = |o: ObId, p: Part| r_slots[r_off[o.idx()] + p as usize].expect("every R part placed");
+    for &(slot, p) in &added_slots {
         let (o, _) = tr.slots[slot];
-        let p = rule.rhs.parts(o).find(|&p| r_slots[o.idx()][p as usize] == Some(slot)).expect("slot of an R part");
         for &hm in s.homs_out(o) {
             let c = s.hom(hm).codom;
-            let y = r_img(&tr, c, rule.rhs.subpart(p, hm));
+            let y = tr.get(r_slot(c, rule.rhs.subpart(p, hm)));
             h.set_subpart(tr.get(slot), hm, y);
         }
     }
-    fill_attributes(rule, m, &mut h, &tr, &r_slots)?;
+    fill_attributes(rule, m, &mut h, &tr, &r_slot)?;
+    let added_slots: Vec<usize> = added_slots.into_iter().map(|(slot, _)| slot).collect();
     let merged_away = merge_duplicates(&mut h, &mut tr, &added_slots);
-    let rhs_images = s.obs().map(|o| rule.rhs.parts(o).map(|p| r_img(&tr, o, p)).collect()).collect();
+    let rhs_images = s.obs().map(|o| rule.rhs.parts(o).map(|p| tr.get(r_slot(o, p))).collect()).collect();
     // A part merged into an existing duplicate was not created.
     let added = added_slots
         .iter()
@@ -137,10 +153,9 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
     Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves })
 }
 
-/// The id in `x` of the K part behind a tracker slot (for reporting merges).
-fn x_id(rule: &Rule, m: &Match, o: ObId, slot: usize, k_slots: &[Vec<usize>]) -> Part {
-    let k = k_slots[o.idx()].iter().position(|&s| s == slot).expect("a K slot") as Part;
-    m.at(o, rule.l.at(o, k))
+/// The id in `x` of the match's image of K part `k` (for reporting merges).
+fn x_id(rule: &Rule, m: &Match, o: ObId, k: usize) -> Part {
+    m.at(o, rule.l.at(o, k as Part))
 }
 
 /// Checks that two parts being identified agree on their attributes; a variable gives way
@@ -171,7 +186,7 @@ fn fill_attributes(
     m: &Match,
     h: &mut CSet,
     tr: &Tracker,
-    r_slots: &[Vec<Option<usize>>],
+    r_slot: &dyn Fn(ObId, Part) -> usize,
 ) -> Result<(), RewriteError> {
     let schema = h.schema().clone();
     let s = &*schema;
@@ -197,7 +212,7 @@ fn fill_attributes(
     for a in s.attrs() {
         let (o, t) = (s.attr(a).dom, s.attr_codom(a));
         for p in rule.rhs.parts(o) {
-            let id = tr.get(r_slots[o.idx()][p as usize].expect("placed"));
+            let id = tr.get(r_slot(o, p));
             let v = match rule.rhs.attr(p, a) {
                 Value::Var(j) => match r_var[t.idx()][*j as usize].clone() {
                     Some(v) => v,
@@ -228,7 +243,7 @@ fn fill_attributes(
     }
     for u in &rule.updates {
         let v = u.expr.eval(&lookup).map_err(|err| RewriteError::Eval { attr: s.attr(u.attr).name.clone(), err })?;
-        let id = tr.get(r_slots[u.ob.idx()][u.part as usize].expect("placed"));
+        let id = tr.get(r_slot(u.ob, u.part));
         h.set_attr(id, u.attr, v);
     }
     Ok(())

@@ -5,6 +5,7 @@
 use crate::cset::{CSet, Part};
 use crate::hom::{HomOptions, SearchPlan};
 use crate::morphism::Morphism;
+use crate::schema::ObId;
 use crate::value::Value;
 use rustc_hash::{FxHashMap, FxHasher};
 use std::hash::{Hash, Hasher};
@@ -79,6 +80,31 @@ pub fn colours(x: &CSet, labels: bool) -> Colours {
     col
 }
 
+/// Colours of all parts in one array, object type by object type (no allocation per type).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct FlatColours {
+    start: Vec<usize>,
+    col: Vec<u64>,
+}
+
+impl FlatColours {
+    /// The colours of one object type's parts.
+    pub fn of_type(&self, ob: ObId) -> &[u64] {
+        &self.col[self.start[ob.idx()]..self.start[ob.idx() + 1]]
+    }
+
+    /// Copies nested colours (as [`colours`] gives them) into `self`.
+    pub fn set_from(&mut self, nested: &Colours) {
+        self.start.clear();
+        self.col.clear();
+        self.start.push(0);
+        for c in nested {
+            self.col.extend_from_slice(c);
+            self.start.push(self.col.len());
+        }
+    }
+}
+
 /// Colours parts in one pass from what identifies them without looking back: type, label (if
 /// `labels`), attribute values (variables all look alike) and the colours of the parts they
 /// point to, types visited codomains first. Returns `None` when the schema's morphisms form a
@@ -86,46 +112,59 @@ pub fn colours(x: &CSet, labels: bool) -> Colours {
 /// Where it succeeds (states whose objects are named and whose facts are relations between
 /// them) it is cheaper than refinement and gives the same verdicts: the colouring is
 /// discrete, so at most one bijection can be an isomorphism.
-pub fn key_colours(x: &CSet, labels: bool) -> Option<Colours> {
+pub fn key_colours(x: &CSet, labels: bool) -> Option<FlatColours> {
+    let mut out = FlatColours::default();
+    key_colours_into(x, labels, &mut out, &mut Vec::new()).then_some(out)
+}
+
+/// [`key_colours`] into reused buffers; returns whether the colouring is discrete (`out` is
+/// meaningful only then).
+pub fn key_colours_into(x: &CSet, labels: bool, out: &mut FlatColours, scratch: &mut Vec<u64>) -> bool {
     let s = x.schema();
-    let mut col: Colours = vec![Vec::new(); s.n_obs()];
-    for &o in s.codomains_first()? {
-        let c: Vec<u64> = x
-            .parts(o)
-            .map(|p| {
-                hash_of(|h| {
-                    o.hash(h);
-                    if labels {
-                        x.label(o, p).hash(h);
-                    }
-                    for &a in s.attrs_of(o) {
-                        match x.attr(p, a) {
-                            Value::Var(_) => 0u8.hash(h),
-                            v => v.hash(h),
-                        }
-                    }
-                    for &hm in s.homs_out(o) {
-                        col[s.hom(hm).codom.idx()][x.subpart(p, hm) as usize].hash(h);
-                    }
-                })
-            })
-            .collect();
-        let mut sorted = c.clone();
-        sorted.sort_unstable();
-        if sorted.windows(2).any(|w| w[0] == w[1]) {
-            return None;
-        }
-        col[o.idx()] = c;
+    let Some(order) = s.codomains_first() else { return false };
+    out.start.clear();
+    out.start.push(0);
+    for o in s.obs() {
+        out.start.push(out.start[o.idx()] + x.n_parts(o) as usize);
     }
-    Some(col)
+    out.col.clear();
+    out.col.resize(out.start[s.n_obs()], 0);
+    for &o in order {
+        let base = out.start[o.idx()];
+        for p in x.parts(o) {
+            let c = hash_of(|h| {
+                o.hash(h);
+                if labels {
+                    x.label(o, p).hash(h);
+                }
+                for &a in s.attrs_of(o) {
+                    match x.attr(p, a) {
+                        Value::Var(_) => 0u8.hash(h),
+                        v => v.hash(h),
+                    }
+                }
+                for &hm in s.homs_out(o) {
+                    out.col[out.start[s.hom(hm).codom.idx()] + x.subpart(p, hm) as usize].hash(h);
+                }
+            });
+            out.col[base + p as usize] = c;
+        }
+        scratch.clear();
+        scratch.extend_from_slice(out.of_type(o));
+        scratch.sort_unstable();
+        if scratch.windows(2).any(|w| w[0] == w[1]) {
+            return false;
+        }
+    }
+    true
 }
 
 /// A hash of a colouring that ignores the order of parts (a sum of well-mixed colours per type),
 /// so it is the same for isomorphic C-sets.
-pub fn colour_sum_hash(x: &CSet, col: &Colours) -> u64 {
+pub fn colour_sum_hash(x: &CSet, col: &FlatColours) -> u64 {
     hash_of(|h| {
-        for c in col {
-            c.iter().fold(0u64, |acc, &v| acc.wrapping_add(mix(v))).hash(h);
+        for o in x.schema().obs() {
+            col.of_type(o).iter().fold(0u64, |acc, &v| acc.wrapping_add(mix(v))).hash(h);
         }
         for t in x.schema().attrtypes() {
             x.n_vars(t).hash(h);
@@ -197,8 +236,7 @@ pub fn isomorphisms(a: &CSet, b: &CSet, labels: bool, limit: usize) -> Vec<Morph
             m
         })
         .collect();
-    let cands =
-        |o: crate::schema::ObId, p: Part| by_colour[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
+    let cands = |o: ObId, p: Part| by_colour[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
     let opts = HomOptions { labels, ..HomOptions::iso() };
     let plan = SearchPlan::compile(a, &opts, &[]);
     let _ = plan.run(b, &[], Some(&cands), &mut |m| {

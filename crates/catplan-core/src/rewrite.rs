@@ -475,6 +475,16 @@ impl Rule {
         crate::dpo::apply(self, x, m)
     }
 
+    /// Like [`Rule::rewrite`] for a match that [`CompiledRule`] found in `x`, which holds by
+    /// construction: skips checking it again (checked in debug builds).
+    ///
+    /// # Errors
+    /// An attribute conflict or a failed computed update, as [`Rule::rewrite`].
+    pub fn rewrite_found(&self, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+        debug_assert!(self.check_match(x, m).is_ok(), "a found match is valid");
+        crate::dpo::apply(self, x.clone(), m)
+    }
+
     /// Checks that `m` is a homomorphism `L -> x` satisfying the gluing conditions.
     fn check_match(&self, x: &CSet, m: &Match) -> Result<(), RewriteError> {
         m.morphism.check(&self.lhs, x).map_err(RewriteError::BadMatch)?;

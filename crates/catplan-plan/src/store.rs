@@ -6,9 +6,9 @@
 //! test is a linear check of the one candidate bijection; otherwise the core's backtracking
 //! isomorphism search decides. States whose parts are told apart by their labels and what
 //! they point to (named objects and the facts about them, as in PDDL) skip the refinement: one
-//! pass codomains first colours them discretely ([`key_colours`]).
+//! pass codomains first colours them discretely ([`catplan_core::iso::key_colours`]).
 
-use catplan_core::iso::{colour_sum_hash, colours, invariant_hash_of, key_colours, Colours};
+use catplan_core::iso::{colour_sum_hash, colours, invariant_hash_of, key_colours_into, FlatColours};
 use catplan_core::{CSet, Part, Value};
 use rustc_hash::{FxHashMap, FxHasher};
 use serde::{Deserialize, Serialize};
@@ -66,6 +66,22 @@ pub struct StateStore {
     hashes: Vec<u64>,
     buckets: FxHashMap<u64, SmallVec<[StateId; 1]>>,
     counters: StoreCounters,
+    /// Buffers reused by every insertion.
+    scratch: Scratch,
+}
+
+/// Buffers for colouring and comparing states, kept between insertions.
+#[derive(Clone, Debug, Default)]
+struct Scratch {
+    /// The new state's colours.
+    cx: Colouring,
+    /// A stored state's colours.
+    cy: Colouring,
+    sort: Vec<u64>,
+    pairs: Vec<(u64, Part)>,
+    /// The candidate bijection, parts numbered type by type.
+    perm: Vec<Part>,
+    hit: Vec<bool>,
 }
 
 impl StateStore {
@@ -77,6 +93,7 @@ impl StateStore {
             hashes: Vec::new(),
             buckets: FxHashMap::default(),
             counters: StoreCounters::default(),
+            scratch: Scratch::default(),
         }
     }
 
@@ -107,29 +124,35 @@ impl StateStore {
 
     /// Stores `x` unless an equal (per the mode) state is stored.
     pub fn insert(&mut self, x: CSet) -> Lookup {
-        let (hash, col) = match self.mode {
+        let hash = match self.mode {
             Dedupe::Isomorphism => {
-                let col = Colouring::of(&x);
-                (col.hash(&x), Some(col))
+                let sc = &mut self.scratch;
+                sc.cx.colour(&x, &mut sc.sort);
+                sc.cx.hash(&x)
             }
-            Dedupe::Exact => (exact_hash(&x), None),
-            Dedupe::Off => (0, None),
+            Dedupe::Exact => exact_hash(&x),
+            Dedupe::Off => 0,
         };
         if self.mode != Dedupe::Off {
             if let Some(ids) = self.buckets.get(&hash) {
                 for &id in ids {
                     let y = &self.states[id as usize];
-                    if same_tables(&x, y) {
-                        return Lookup::Duplicate { id, exact: true };
-                    }
-                    if let Some(cx) = &col {
-                        self.counters.iso_tests += 1;
-                        let (iso, fast) = isomorphic(&x, cx, y);
-                        self.counters.fast_tests += u64::from(fast);
-                        if iso {
-                            return Lookup::Duplicate { id, exact: false };
+                    if self.mode == Dedupe::Exact {
+                        if same_tables(&x, y) {
+                            return Lookup::Duplicate { id, exact: true };
                         }
-                        self.counters.collisions += 1;
+                        continue;
+                    }
+                    self.counters.iso_tests += 1;
+                    match isomorphic(&x, y, &mut self.scratch) {
+                        Verdict::Same { exact, fast } => {
+                            self.counters.fast_tests += u64::from(fast);
+                            return Lookup::Duplicate { id, exact };
+                        }
+                        Verdict::Different { fast } => {
+                            self.counters.fast_tests += u64::from(fast);
+                            self.counters.collisions += 1;
+                        }
                     }
                 }
             }
@@ -180,18 +203,19 @@ fn exact_hash(x: &CSet) -> u64 {
 
 /// A state's colours, from the one-pass keys where they tell all parts apart, else from
 /// refinement.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Default)]
 struct Colouring {
-    colours: Colours,
-    /// Whether the colours are [`key_colours`].
+    colours: FlatColours,
+    /// Whether the colours are one-pass keys ([`key_colours_into`]).
     keyed: bool,
 }
 
 impl Colouring {
-    fn of(x: &CSet) -> Colouring {
-        match key_colours(x, true) {
-            Some(colours) => Colouring { colours, keyed: true },
-            None => Colouring { colours: colours(x, true), keyed: false },
+    /// Colours `x` (keys if they are discrete, else refinement).
+    fn colour(&mut self, x: &CSet, sort: &mut Vec<u64>) {
+        self.keyed = key_colours_into(x, true, &mut self.colours, sort);
+        if !self.keyed {
+            self.colours.set_from(&colours(x, true));
         }
     }
 
@@ -201,73 +225,87 @@ impl Colouring {
         if self.keyed {
             colour_sum_hash(x, &self.colours)
         } else {
-            invariant_hash_of(x, &self.colours)
+            let nested: Vec<Vec<u64>> = x.schema().obs().map(|o| self.colours.of_type(o).to_vec()).collect();
+            invariant_hash_of(x, &nested)
         }
     }
 }
 
-/// Whether `x` (with colours `cx`) and `y` are isomorphic respecting labels; the second value
-/// says whether the linear check of a discrete colouring decided it.
-fn isomorphic(x: &CSet, cx: &Colouring, y: &CSet) -> (bool, bool) {
+/// What comparing two states found; `fast` when the linear check of a discrete colouring
+/// decided it, `exact` when the states have identical tables and labels.
+enum Verdict {
+    Same { exact: bool, fast: bool },
+    Different { fast: bool },
+}
+
+/// Whether `x` (coloured in `sc.cx`) and `y` are isomorphic respecting labels.
+fn isomorphic(x: &CSet, y: &CSet, sc: &mut Scratch) -> Verdict {
     let s = x.schema();
+    let different = Verdict::Different { fast: true };
     if s.obs().any(|o| x.n_parts(o) != y.n_parts(o)) || s.attrtypes().any(|t| x.n_vars(t) != y.n_vars(t)) {
-        return (false, true);
+        return different;
     }
-    let cy = if cx.keyed {
-        match key_colours(y, true) {
-            Some(c) => c,
-            None => return (false, true),
-        }
-    } else {
-        colours(y, true)
-    };
-    let cx = &cx.colours;
-    // Colour classes must agree as multisets.
-    let mut discrete = true;
-    let mut perm: Vec<Vec<Part>> = Vec::with_capacity(s.n_obs());
+    if !sc.cx.keyed && same_tables(x, y) {
+        return Verdict::Same { exact: true, fast: true };
+    }
+    sc.cy.colour(y, &mut sc.sort);
+    if sc.cy.keyed != sc.cx.keyed {
+        return different;
+    }
+    // The candidate bijection: each part of x to the part of y of its colour.
+    let mut start = Vec::with_capacity(s.n_obs() + 1);
+    start.push(0);
+    sc.perm.clear();
     for o in s.obs() {
-        let mut by_colour: FxHashMap<u64, Part> = FxHashMap::default();
-        for q in y.parts(o) {
-            if by_colour.insert(cy[o.idx()][q as usize], q).is_some() {
-                discrete = false;
+        sc.pairs.clear();
+        sc.pairs.extend(sc.cy.colours.of_type(o).iter().enumerate().map(|(q, &c)| (c, q as Part)));
+        sc.pairs.sort_unstable();
+        if sc.pairs.windows(2).any(|w| w[0].0 == w[1].0) {
+            // Not discrete: only the backtracking search can decide.
+            let iso = catplan_core::isomorphism(x, y, true).is_some();
+            return if iso { Verdict::Same { exact: false, fast: false } } else { Verdict::Different { fast: false } };
+        }
+        for &c in sc.cx.colours.of_type(o) {
+            match sc.pairs.binary_search_by_key(&c, |&(k, _)| k) {
+                Ok(i) => sc.perm.push(sc.pairs[i].1),
+                Err(_) => return different,
             }
         }
-        if !discrete {
-            break;
-        }
-        let mut map = Vec::with_capacity(x.n_parts(o) as usize);
-        for p in x.parts(o) {
-            match by_colour.get(&cx[o.idx()][p as usize]) {
-                Some(&q) => map.push(q),
-                None => return (false, true),
-            }
-        }
-        perm.push(map);
+        start.push(sc.perm.len());
     }
-    if !discrete {
-        return (catplan_core::isomorphism(x, y, true).is_some(), false);
+    let perm = |o: catplan_core::ObId, p: Part| sc.perm[start[o.idx()] + p as usize];
+    if !bijection_is_isomorphism(x, y, &perm, &mut sc.hit) {
+        return different;
     }
-    // The one candidate: check it is a label-preserving isomorphism.
+    let exact = sc.perm.iter().enumerate().all(|(i, &q)| {
+        let o = start.partition_point(|&b| b <= i) - 1;
+        i - start[o] == q as usize
+    });
+    Verdict::Same { exact, fast: true }
+}
+
+/// Whether the map `perm` (one-to-one per type) is a label-preserving isomorphism `x -> y`.
+fn bijection_is_isomorphism(
+    x: &CSet,
+    y: &CSet,
+    perm: &dyn Fn(catplan_core::ObId, Part) -> Part,
+    hit: &mut Vec<bool>,
+) -> bool {
+    let s = x.schema();
     for o in s.obs() {
-        let m = &perm[o.idx()];
-        let mut hit = vec![false; m.len()];
-        for &q in m {
-            if std::mem::replace(&mut hit[q as usize], true) {
-                return (false, true);
-            }
-        }
+        hit.clear();
+        hit.resize(x.n_parts(o) as usize, false);
         for p in x.parts(o) {
-            if x.label(o, p) != y.label(o, m[p as usize]) {
-                return (false, true);
+            let q = perm(o, p);
+            if std::mem::replace(&mut hit[q as usize], true) || x.label(o, p) != y.label(o, q) {
+                return false;
             }
         }
     }
     for h in s.homs() {
         let (d, c) = (s.hom(h).dom, s.hom(h).codom);
-        for p in x.parts(d) {
-            if perm[c.idx()][x.subpart(p, h) as usize] != y.subpart(perm[d.idx()][p as usize], h) {
-                return (false, true);
-            }
+        if x.parts(d).any(|p| perm(c, x.subpart(p, h)) != y.subpart(perm(d, p), h)) {
+            return false;
         }
     }
     let mut var_map: Vec<FxHashMap<u32, u32>> = s.attrtypes().map(|_| FxHashMap::default()).collect();
@@ -275,19 +313,18 @@ fn isomorphic(x: &CSet, cx: &Colouring, y: &CSet) -> (bool, bool) {
     for a in s.attrs() {
         let (d, t) = (s.attr(a).dom, s.attr_codom(a));
         for p in x.parts(d) {
-            let (u, v) = (x.attr(p, a), y.attr(perm[d.idx()][p as usize], a));
-            match (u, v) {
+            match (x.attr(p, a), y.attr(perm(d, p), a)) {
                 (Value::Var(i), Value::Var(j)) => {
                     if *var_map[t.idx()].entry(*i).or_insert(*j) != *j
                         || *var_back[t.idx()].entry(*j).or_insert(*i) != *i
                     {
-                        return (false, true);
+                        return false;
                     }
                 }
                 (u, v) if u == v => {}
-                _ => return (false, true),
+                _ => return false,
             }
         }
     }
-    (true, true)
+    true
 }

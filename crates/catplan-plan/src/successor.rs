@@ -15,6 +15,10 @@ struct RuleShape {
     var_sources: Vec<Vec<Option<(ObId, Part, AttrId)>>>,
 }
 
+/// One successor of a state: the rule, its match flattened ([`Successors::flatten`]), the
+/// rewrite.
+pub type Successor = (usize, Box<[Part]>, Rewritten);
+
 /// The rules of a problem, compiled for matching.
 pub struct Successors<'p> {
     rules: &'p [Rule],
@@ -115,12 +119,32 @@ impl<'p> Successors<'p> {
         Match { morphism: Morphism { components, var_components } }
     }
 
-    /// Rewrites `x` by a rule at a match.
+    /// Rewrites `x` by a rule at a match that [`Successors::for_each_match`] found in `x`.
     ///
     /// # Errors
-    /// As [`Rule::rewrite`] (a match found by [`Successors::for_each_match`] does not fail).
+    /// As [`Rule::rewrite_found`] (only rules that compute attributes can fail).
     pub fn apply(&self, x: &CSet, rule: usize, m: &Match) -> Result<Rewritten, RewriteError> {
-        self.rules[rule].rewrite(x, m)
+        self.rules[rule].rewrite_found(x, m)
+    }
+
+    /// Every successor of `x`: each valid match of each rule, flattened, with the rewrite.
+    ///
+    /// # Errors
+    /// As [`Successors::apply`].
+    pub fn all_successors(&self, x: &CSet) -> Result<Vec<Successor>, RewriteError> {
+        let mut out = Vec::new();
+        let mut err = None;
+        let _ = self.for_each_match(x, &mut |i, m| match self.apply(x, i, m) {
+            Ok(rw) => {
+                out.push((i, self.flatten(i, m), rw));
+                ControlFlow::Continue(())
+            }
+            Err(e) => {
+                err = Some(e);
+                ControlFlow::Break(())
+            }
+        });
+        err.map_or(Ok(out), Err)
     }
 }
 

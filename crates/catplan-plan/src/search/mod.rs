@@ -361,7 +361,10 @@ impl<'p, 'c> Engine<'p, 'c> {
 
     /// Every successor of a stored state.
     pub(crate) fn successors(&mut self, id: StateId) -> Vec<Child> {
-        self.matches(id).into_iter().map(|(r, im)| self.apply(id, r, im)).collect()
+        let children = self.succ.all_successors(self.store.get(id)).expect("a valid match rewrites");
+        self.stats.matches += children.len() as u64;
+        self.stats.generated += children.len() as u64;
+        children.into_iter().map(|(rule, images, rw)| Child { rule, images, rw }).collect()
     }
 
     /// Stores a successor of `parent`. New states get a record; for duplicates the caller
