@@ -4,39 +4,15 @@
 mod pddl_support;
 
 use catplan_io::pddl::{load, to_cat};
-use catplan_lang::{load_source, render_all, Module, ProblemDecl};
-use catplan_plan::{plan, Algorithm, Forbid, Goal, HeuristicKind, Pin, Problem, SearchConfig};
+use catplan_lang::{load_source, render_all, to_plan_problem};
+use catplan_plan::{plan, Algorithm, HeuristicKind, Problem, SearchConfig};
 use pddl_support::*;
-
-/// The planner's problem of an elaborated `.cat` problem (as `catplan plan` builds it).
-fn to_problem(module: &Module, decl: &ProblemDecl) -> Problem {
-    let schema = module.schema(&decl.schema).unwrap().schema.clone();
-    let init = module.instance(&decl.init).unwrap().cset.clone();
-    let defs: Vec<_> = decl.rules.iter().map(|r| module.rule(r).unwrap()).collect();
-    let pins = |ps: &[catplan_lang::Pin]| {
-        ps.iter().map(|(ob, part, label)| Pin { ob: *ob, part: *part, label: label.clone() }).collect()
-    };
-    let goal = Goal {
-        pattern: decl.goal.cset.clone(),
-        pins: pins(&decl.goal.pins),
-        forbid: decl
-            .forbid
-            .iter()
-            .map(|f| Forbid { pattern: f.pattern.cset.clone(), map: f.map.clone(), pins: pins(&f.pattern.pins) })
-            .collect(),
-    };
-    let mut p = Problem::new(schema, init, defs.iter().map(|d| d.rule.clone()).collect(), goal).unwrap();
-    for (i, d) in defs.iter().enumerate() {
-        p = p.with_generator_order(i, d.generator_order()).unwrap();
-    }
-    p
-}
 
 fn read_back(text: &str) -> Problem {
     let loaded = load_source("imported.cat", text);
     assert!(loaded.diagnostics.is_empty(), "{}\n{text}", render_all(&loaded.sources, &loaded.diagnostics));
     assert_eq!(loaded.module.problems.len(), 1);
-    to_problem(&loaded.module, &loaded.module.problems[0])
+    to_plan_problem(&loaded.module, &loaded.module.problems[0]).unwrap()
 }
 
 #[test]

@@ -11,7 +11,8 @@
 //! Neither fails nor panics on any input: a mistake is a diagnostic (the parser leaves an
 //! `Error` node and goes on), so one run reports many mistakes. Render a diagnostic with
 //! [`render()`]; print an AST back to canonical text with [`print()`]; write a C-set back as
-//! an instance with [`instance_text`]; name a state's elements with [`element_names`].
+//! an instance with [`instance_text`]; name a state's elements with [`element_names`]; turn a
+//! [`ProblemDecl`] into the planner's [`catplan_plan::Problem`] with [`to_plan_problem`].
 //!
 //! # Examples
 //!
@@ -79,6 +80,7 @@ pub mod elaborate;
 pub mod lexer;
 pub mod names;
 pub mod parser;
+pub mod planning;
 pub mod print;
 pub mod render;
 pub mod span;
@@ -92,6 +94,7 @@ pub use elaborate::{
     ProblemDecl, RuleDef, SchemaDef,
 };
 pub use names::element_names;
+pub use planning::{to_plan_problem, PlanProblemError};
 pub use print::print;
 pub use render::{render, render_all};
 pub use span::{FileId, LineCol, SourceFile, SourceMap, Span};

@@ -550,37 +550,14 @@ impl<'s> Parser<'s> {
 
     /// Parses a goal description; `parent` is the list it appears in, for messages.
     fn condition(&self, item: &SExpr<'_>, parent: &List<'_>) -> Parsed<Condition> {
-        let list = match item {
-            SExpr::List(l) => l,
-            SExpr::Token(_) => {
-                return Err(self.unexpected(Some(item), parent, "a condition such as `(and ...)` or `(p ?x)`"))
-            }
-        };
-        let span = list.span;
-        let Some(head) = list.head() else {
-            if list.items.is_empty() {
-                return Ok(Condition::And { parts: Vec::new(), span });
-            }
-            return Err(self.unexpected(
-                list.items.first(),
-                list,
-                "a predicate name or a connective such as `and` after `(`",
-            ));
+        let span = item.span();
+        let Some((list, head)) = self.open_form(item, parent, Form::Condition)? else {
+            return Ok(Condition::And { parts: Vec::new(), span });
         };
         let mut cursor = Cursor::new(list, 1);
         match lower(head).as_str() {
             op @ ("and" | "or") => {
-                let mut parts = Vec::new();
-                while let Some(item) = cursor.next() {
-                    if let SExpr::Token(_) = item {
-                        return Err(self.unexpected(
-                            Some(item),
-                            list,
-                            &format!("a condition `(...)` or {}", self.close_of(list)),
-                        ));
-                    }
-                    parts.push(self.condition(item, list)?);
-                }
+                let parts = self.operands(&mut cursor, Form::Condition, |item| self.condition(item, list))?;
                 Ok(if op == "and" { Condition::And { parts, span } } else { Condition::Or { parts, span } })
             }
             "not" => {
@@ -598,10 +575,8 @@ impl<'s> Parser<'s> {
                 Ok(Condition::Imply { antecedent, consequent, span })
             }
             q @ ("exists" | "forall") => {
-                let variables = self.quantified_variables(&mut cursor, head)?;
-                let b = self.required(&mut cursor, &format!("a condition in `({q}`"))?;
-                let body = Box::new(self.condition(b, list)?);
-                self.end(&mut cursor)?;
+                let (variables, body) =
+                    self.quantified(&mut cursor, head, Form::Condition, |item| self.condition(item, list))?;
                 Ok(if q == "exists" {
                     Condition::Exists { variables, body, span }
                 } else {
@@ -643,6 +618,81 @@ impl<'s> Parser<'s> {
         }
     }
 
+    /// Checks that a condition or an effect is a list with a head token and returns both;
+    /// `None` for `()`, an empty `and`. `parent` is the list it appears in, for messages.
+    fn open_form<'l, 'a>(
+        &self,
+        item: &'l SExpr<'a>,
+        parent: &List<'_>,
+        form: Form,
+    ) -> Parsed<Option<(&'l List<'a>, &'l Token<'a>)>> {
+        let list = match item {
+            SExpr::List(l) => l,
+            SExpr::Token(_) => {
+                return Err(self.unexpected(
+                    Some(item),
+                    parent,
+                    &format!("{} such as `(and ...)` or `(p ?x)`", form.noun()),
+                ))
+            }
+        };
+        match list.head() {
+            Some(head) => Ok(Some((list, head))),
+            None if list.items.is_empty() => Ok(None),
+            None => Err(self.unexpected(list.items.first(), list, form.heads())),
+        }
+    }
+
+    /// Parses the rest of an `(and ...)` (or `(or ...)`) with `parse`: lists of the `form`.
+    fn operands<T>(
+        &self,
+        cursor: &mut Cursor<'_, '_>,
+        form: Form,
+        parse: impl Fn(&SExpr<'_>) -> Parsed<T>,
+    ) -> Parsed<Vec<T>> {
+        let list = cursor.list;
+        let mut parts = Vec::new();
+        while let Some(item) = cursor.next() {
+            if let SExpr::Token(_) = item {
+                return Err(self.unexpected(
+                    Some(item),
+                    list,
+                    &format!("{} `(...)` or {}", form.noun(), self.close_of(list)),
+                ));
+            }
+            parts.push(parse(item)?);
+        }
+        Ok(parts)
+    }
+
+    /// Parses the rest of a quantifier `(forall (?x - t ...) body)` (or `exists`): the
+    /// variables, and the body (a `form`) with `parse`.
+    fn quantified<T>(
+        &self,
+        cursor: &mut Cursor<'_, '_>,
+        head: &Token<'_>,
+        form: Form,
+        parse: impl Fn(&SExpr<'_>) -> Parsed<T>,
+    ) -> Parsed<(Vec<TypedName>, Box<T>)> {
+        let variables = self.quantified_variables(cursor, head)?;
+        let b = self.required(cursor, &format!("{} in `({}`", form.noun(), lower(head)))?;
+        let body = Box::new(parse(b)?);
+        self.end(cursor)?;
+        Ok((variables, body))
+    }
+
+    /// Parses the rest of a `(not (p t1 ...))` of an effect or the initial state: the atom.
+    fn negated_atom(&self, cursor: &mut Cursor<'_, '_>, terms: Terms) -> Parsed<Atom> {
+        let list = cursor.list;
+        let inner = cursor.next();
+        let atom = match inner {
+            Some(SExpr::List(a)) => self.atom(a, terms)?,
+            _ => return Err(self.unexpected(inner, list, &format!("{} after `(not`", terms.atom()))),
+        };
+        self.end(cursor)?;
+        Ok(atom)
+    }
+
     /// Parses the `(?x - t ...)` list of a quantifier.
     fn quantified_variables(&self, cursor: &mut Cursor<'_, '_>, head: &Token<'_>) -> Parsed<Vec<TypedName>> {
         let list = cursor.list;
@@ -656,7 +706,7 @@ impl<'s> Parser<'s> {
 
     /// Parses an atom `(p t1 ...)`.
     fn atom(&self, list: &List<'_>, terms: Terms) -> Parsed<Atom> {
-        self.atom_in(list, terms, "a predicate name or a connective such as `and` after `(`")
+        self.atom_in(list, terms, Form::Condition.heads())
     }
 
     /// Parses an atom `(p t1 ...)`; `head` says what may come after `(`, for messages.
@@ -673,10 +723,7 @@ impl<'s> Parser<'s> {
             match (term_of(item), terms) {
                 (Some(term @ Term::Name(_)), _) | (Some(term @ Term::Variable(_)), Terms::Any) => args.push(term),
                 _ => {
-                    let what = match terms {
-                        Terms::Ground => "an object name",
-                        Terms::Any => "a term (a name or a `?variable`)",
-                    };
+                    let what = terms.argument();
                     return Err(self.unexpected(Some(item), list, &format!("{what} or {}", self.close_of(list))));
                 }
             }
@@ -688,53 +735,20 @@ impl<'s> Parser<'s> {
 
     /// Parses an effect; `parent` is the list it appears in, for messages.
     fn effect(&self, item: &SExpr<'_>, parent: &List<'_>) -> Parsed<Effect> {
-        let list = match item {
-            SExpr::List(l) => l,
-            SExpr::Token(_) => {
-                return Err(self.unexpected(Some(item), parent, "an effect such as `(and ...)` or `(p ?x)`"))
-            }
-        };
-        let span = list.span;
-        let Some(head) = list.head() else {
-            if list.items.is_empty() {
-                return Ok(Effect::And { parts: Vec::new(), span });
-            }
-            return Err(self.unexpected(
-                list.items.first(),
-                list,
-                "a predicate name or `and`, `not`, `forall`, `when`, `increase` after `(`",
-            ));
+        let span = item.span();
+        let Some((list, head)) = self.open_form(item, parent, Form::Effect)? else {
+            return Ok(Effect::And { parts: Vec::new(), span });
         };
         let mut cursor = Cursor::new(list, 1);
         match lower(head).as_str() {
             "and" => {
-                let mut parts = Vec::new();
-                while let Some(item) = cursor.next() {
-                    if let SExpr::Token(_) = item {
-                        return Err(self.unexpected(
-                            Some(item),
-                            list,
-                            &format!("an effect `(...)` or {}", self.close_of(list)),
-                        ));
-                    }
-                    parts.push(self.effect(item, list)?);
-                }
+                let parts = self.operands(&mut cursor, Form::Effect, |item| self.effect(item, list))?;
                 Ok(Effect::And { parts, span })
             }
-            "not" => {
-                let inner = cursor.next();
-                let atom = match inner {
-                    Some(SExpr::List(a)) => self.atom(a, Terms::Any)?,
-                    _ => return Err(self.unexpected(inner, list, "an atom `(p ?x ...)` after `(not`")),
-                };
-                self.end(&mut cursor)?;
-                Ok(Effect::Delete { atom, span })
-            }
+            "not" => Ok(Effect::Delete { atom: self.negated_atom(&mut cursor, Terms::Any)?, span }),
             "forall" => {
-                let variables = self.quantified_variables(&mut cursor, head)?;
-                let b = self.required(&mut cursor, "an effect in `(forall`")?;
-                let body = Box::new(self.effect(b, list)?);
-                self.end(&mut cursor)?;
+                let (variables, body) =
+                    self.quantified(&mut cursor, head, Form::Effect, |item| self.effect(item, list))?;
                 Ok(Effect::Forall { variables, body, span })
             }
             "when" => {
@@ -764,9 +778,7 @@ impl<'s> Parser<'s> {
                     span,
                 })
             }
-            _ => self
-                .atom_in(list, Terms::Any, "a predicate name or `and`, `not`, `forall`, `when`, `increase` after `(`")
-                .map(Effect::Add),
+            _ => self.atom_in(list, Terms::Any, Form::Effect.heads()).map(Effect::Add),
         }
     }
 
@@ -932,15 +944,7 @@ impl<'s> Parser<'s> {
                 self.end(&mut cursor)?;
                 Ok(InitElement::FunctionValue { function, value, span })
             }
-            Some("not") => {
-                let inner = cursor.next();
-                let atom = match inner {
-                    Some(SExpr::List(a)) => self.atom(a, Terms::Ground)?,
-                    _ => return Err(self.unexpected(inner, list, "a ground atom `(p a ...)` after `(not`")),
-                };
-                self.end(&mut cursor)?;
-                Ok(InitElement::Not { atom, span })
-            }
+            Some("not") => Ok(InitElement::Not { atom: self.negated_atom(&mut cursor, Terms::Ground)?, span }),
             Some("at") if matches!(list.items.get(1), Some(SExpr::Token(t)) if t.kind == TokenKind::Number) => {
                 Ok(InitElement::Unsupported(self.unsupported(UnsupportedKind::TimedInitialLiteral, span)))
             }
@@ -988,6 +992,51 @@ enum Terms {
     Ground,
     /// Names and variables.
     Any,
+}
+
+impl Terms {
+    /// What an argument may be, for messages.
+    fn argument(self) -> &'static str {
+        match self {
+            Terms::Ground => "an object name",
+            Terms::Any => "a term (a name or a `?variable`)",
+        }
+    }
+
+    /// What an atom looks like, for messages.
+    fn atom(self) -> &'static str {
+        match self {
+            Terms::Ground => "a ground atom `(p a ...)`",
+            Terms::Any => "an atom `(p ?x ...)`",
+        }
+    }
+}
+
+/// Which formula a list is read as: the two share their `(and ...)`, `()` and quantifiers.
+#[derive(Clone, Copy)]
+enum Form {
+    /// A goal description (preconditions, goals, `when` conditions).
+    Condition,
+    /// An effect.
+    Effect,
+}
+
+impl Form {
+    /// One of them, for messages.
+    fn noun(self) -> &'static str {
+        match self {
+            Form::Condition => "a condition",
+            Form::Effect => "an effect",
+        }
+    }
+
+    /// What may come after its `(`, for messages.
+    fn heads(self) -> &'static str {
+        match self {
+            Form::Condition => "a predicate name or a connective such as `and` after `(`",
+            Form::Effect => "a predicate name or `and`, `not`, `forall`, `when`, `increase` after `(`",
+        }
+    }
 }
 
 fn lower(token: &Token<'_>) -> String {

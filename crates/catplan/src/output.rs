@@ -14,20 +14,27 @@ pub fn read(path: &str) -> Result<String, Failure> {
 pub fn emit(path: Option<&str>, text: &str) -> Result<(), Failure> {
     match path {
         None => {
-            let mut out = std::io::stdout().lock();
-            // A closed pipe (`| head`) is not an error.
-            let _ = out.write_all(text.as_bytes()).and_then(|_| out.flush());
+            to_stdout(text.as_bytes());
             Ok(())
         }
-        Some(p) => write_atomic(Path::new(p), text).map_err(|e| Failure::in_file(p, format!("cannot write: {e}"))),
+        Some(p) => {
+            write_atomic(Path::new(p), text.as_bytes()).map_err(|e| Failure::in_file(p, format!("cannot write: {e}")))
+        }
     }
 }
 
-fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
+/// Writes `bytes` to stdout; a closed pipe (`| head`) is not an error.
+pub fn to_stdout(bytes: &[u8]) {
+    let mut out = std::io::stdout().lock();
+    let _ = out.write_all(bytes).and_then(|_| out.flush());
+}
+
+/// Writes `bytes` whole: a temporary file beside the target, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> std::io::Result<()> {
     let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(Path::new("."));
     let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
     let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, path));
+    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }

@@ -14,8 +14,7 @@ mod format;
 #[path = "../src/report/mod.rs"]
 mod report;
 
-use catplan_lang::{Module, ProblemDecl};
-use catplan_plan::{Forbid, Goal, Pin, Problem, SearchConfig, SearchResult};
+use catplan_plan::{SearchConfig, SearchResult};
 use serde_json::Value as Json;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -26,36 +25,12 @@ fn repo() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
-/// The planner's problem for a `.cat` problem (as `catplan plan` assembles it).
-fn plan_problem(module: &Module, decl: &ProblemDecl) -> Problem {
-    let schema = module.schema(&decl.schema).unwrap().schema.clone();
-    let init = module.instance(&decl.init).unwrap().cset.clone();
-    let defs: Vec<_> = decl.rules.iter().map(|r| module.rule(r).unwrap()).collect();
-    let pins = |ps: &[catplan_lang::Pin]| -> Vec<Pin> {
-        ps.iter().map(|(ob, part, label)| Pin { ob: *ob, part: *part, label: label.clone() }).collect()
-    };
-    let goal = Goal {
-        pattern: decl.goal.cset.clone(),
-        pins: pins(&decl.goal.pins),
-        forbid: decl
-            .forbid
-            .iter()
-            .map(|f| Forbid { pattern: f.pattern.cset.clone(), map: f.map.clone(), pins: pins(&f.pattern.pins) })
-            .collect(),
-    };
-    let mut p = Problem::new(schema, init, defs.iter().map(|d| d.rule.clone()).collect(), goal).unwrap();
-    for (i, d) in defs.iter().enumerate() {
-        p = p.with_generator_order(i, d.generator_order()).unwrap();
-    }
-    p
-}
-
 /// Loads an example, solves its problem and renders the report.
 fn report_of(file: &str, problem: &str) -> (String, SearchResult) {
     let loaded = catplan_lang::load(repo().join(file)).unwrap();
     assert!(!catplan_lang::has_errors(&loaded.diagnostics), "{file} has errors");
     let decl = loaded.module.problem(problem).unwrap();
-    let p = plan_problem(&loaded.module, decl);
+    let p = catplan_lang::to_plan_problem(&loaded.module, decl).unwrap();
     let result = catplan_plan::plan(&p, &SearchConfig::default()).unwrap();
     assert!(result.solved(), "{file}: {problem} is not solved");
     (report::render_html(&loaded.module, decl, &p, &result), result)
@@ -155,7 +130,7 @@ fn a_search_without_a_plan_still_gets_a_report() {
     let loaded = catplan_lang::load_source("unsolvable.cat", text);
     assert!(!catplan_lang::has_errors(&loaded.diagnostics));
     let decl = loaded.module.problem("serve").unwrap();
-    let p = plan_problem(&loaded.module, decl);
+    let p = catplan_lang::to_plan_problem(&loaded.module, decl).unwrap();
     let result = catplan_plan::plan(&p, &SearchConfig::default()).unwrap();
     assert!(!result.solved());
     let html = report::render_html(&loaded.module, decl, &p, &result);

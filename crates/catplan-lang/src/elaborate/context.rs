@@ -84,21 +84,21 @@ type RepPaths = Vec<Vec<Vec<HomId>>>;
 
 /// `a, b and c` with backquotes, for messages.
 pub(crate) fn quoted_list<S: AsRef<str>>(items: &[S]) -> String {
-    let q: Vec<String> = items.iter().map(|s| format!("`{}`", s.as_ref())).collect();
-    match q.len() {
-        0 => String::new(),
-        1 => q[0].clone(),
-        n => format!("{} and {}", q[..n - 1].join(", "), q[n - 1]),
-    }
+    quoted_joined(items, "and")
 }
 
 /// `a, b or c` with backquotes, for messages.
 pub(crate) fn quoted_alternatives<S: AsRef<str>>(items: &[S]) -> String {
+    quoted_joined(items, "or")
+}
+
+/// `a, b {last} c` with backquotes.
+fn quoted_joined<S: AsRef<str>>(items: &[S], last: &str) -> String {
     let q: Vec<String> = items.iter().map(|s| format!("`{}`", s.as_ref())).collect();
     match q.len() {
         0 => String::new(),
         1 => q[0].clone(),
-        n => format!("{} or {}", q[..n - 1].join(", "), q[n - 1]),
+        n => format!("{} {last} {}", q[..n - 1].join(", "), q[n - 1]),
     }
 }
 

@@ -299,13 +299,8 @@ impl Loader<'_> {
         let canonical = match std::fs::canonicalize(&target) {
             Ok(c) => c,
             Err(e) => {
-                let d = Diagnostic::error(
-                    codes::IMPORT_UNREADABLE,
-                    format!("cannot read `{}`: {}", import.path.value, io_reason(&e)),
-                    import.path.span,
-                    "imported here",
-                )
-                .with_note(format!("imports are resolved relative to the importing file: {}", target.display()));
+                let d = unreadable(import, &e)
+                    .with_note(format!("imports are resolved relative to the importing file: {}", target.display()));
                 self.diags.push(d);
                 return;
             }
@@ -329,13 +324,7 @@ impl Loader<'_> {
         let text = match std::fs::read_to_string(&canonical) {
             Ok(t) => t,
             Err(e) => {
-                let d = Diagnostic::error(
-                    codes::IMPORT_UNREADABLE,
-                    format!("cannot read `{}`: {}", import.path.value, io_reason(&e)),
-                    import.path.span,
-                    "imported here",
-                );
-                self.diags.push(d);
+                self.diags.push(unreadable(import, &e));
                 return;
             }
         };
@@ -364,6 +353,16 @@ fn normalize(p: &Path) -> PathBuf {
     } else {
         out.iter().collect()
     }
+}
+
+/// The error for an imported file that cannot be read.
+fn unreadable(import: &ast::Import, e: &std::io::Error) -> Diagnostic {
+    Diagnostic::error(
+        codes::IMPORT_UNREADABLE,
+        format!("cannot read `{}`: {}", import.path.value, io_reason(e)),
+        import.path.span,
+        "imported here",
+    )
 }
 
 fn io_reason(e: &std::io::Error) -> String {

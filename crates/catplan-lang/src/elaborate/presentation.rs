@@ -9,7 +9,7 @@
 //! `keep` and `delete`) and elaborates it with the engine, mapping its errors back to spans.
 
 use super::context::{article, quoted_alternatives, quoted_list, Cx};
-use super::schema::{a_ob, end_name};
+use super::schema::{a_ob, after_attribute, arrows_from, end_name};
 use crate::ast::{self, LitValue, PathStart, Stmt};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
@@ -459,14 +459,7 @@ impl<'a> Scope<'a> {
         let mut so_far = start_text.to_string();
         for seg in segments {
             if let Some(a) = attr {
-                let d = Diagnostic::error(
-                    codes::ILL_TYPED_PATH,
-                    format!("nothing can follow the attribute `{}`", s.attr(a).name),
-                    seg.span,
-                    "after an attribute",
-                )
-                .with_note("an attribute ends a path: its values are data, not elements");
-                self.report(cx, d);
+                self.report(cx, after_attribute(s, a, seg.span));
                 return None;
             }
             let (dom, hom) = if let Some(h) = s.hom_by_name(&seg.text) {
@@ -479,12 +472,7 @@ impl<'a> Scope<'a> {
                     self.failed = true;
                     return None;
                 }
-                let local: Vec<String> = s
-                    .homs_out(at)
-                    .iter()
-                    .map(|&h| s.hom(h).name.clone())
-                    .chain(s.attrs_of(at).iter().map(|&a| s.attr(a).name.clone()))
-                    .collect();
+                let local = arrows_from(s, at);
                 let all: Vec<String> = s.arrow_names().map(String::from).collect();
                 let mut d = Diagnostic::error(
                     codes::UNKNOWN_ARROW,
@@ -910,25 +898,7 @@ pub(crate) fn part_terms(e: &Elaborated, names: &[String]) -> Vec<Vec<String>> {
             queue.push_back((o, p));
         }
     }
-    while let Some((o, p)) = queue.pop_front() {
-        for &h in s.homs_out(o) {
-            let (c, q) = (s.hom(h).codom, x.subpart(p, h));
-            if q != catplan_core::UNDEF && terms[c.idx()][q as usize].is_none() {
-                let t = format!("{}.{}", terms[o.idx()][p as usize].as_deref().unwrap_or(""), s.hom(h).name);
-                terms[c.idx()][q as usize] = Some(t);
-                queue.push_back((c, q));
-            }
-        }
-    }
-    s.obs()
-        .map(|o| {
-            terms[o.idx()]
-                .iter()
-                .enumerate()
-                .map(|(p, t)| t.clone().unwrap_or_else(|| format!("#{}{}", s.ob_name(o), p + 1)))
-                .collect()
-        })
-        .collect()
+    crate::names::named_by_paths(x, terms, queue)
 }
 
 /// `f.g.h`.

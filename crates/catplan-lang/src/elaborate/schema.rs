@@ -9,7 +9,7 @@ use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
 use crate::suggest::did_you_mean;
 use catplan_core::schema::PathEnd;
-use catplan_core::{ObId, Path, Schema, SchemaBuilder, SchemaError, ValueType};
+use catplan_core::{AttrId, ObId, Path, Schema, SchemaBuilder, SchemaError, ValueType};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -391,14 +391,7 @@ impl Body {
         let mut at = start;
         for (i, seg) in p.segments.iter().enumerate() {
             if let Some(a) = path.attr {
-                let d = Diagnostic::error(
-                    codes::ILL_TYPED_PATH,
-                    format!("nothing can follow the attribute `{}`", s.attr(a).name),
-                    seg.span,
-                    "after an attribute",
-                )
-                .with_note("an attribute ends a path: its values are data, not elements");
-                cx.report(d);
+                cx.report(after_attribute(s, a, seg.span));
                 return None;
             }
             let (dom, next) = if let Some(h) = s.hom_by_name(&seg.text) {
@@ -414,12 +407,7 @@ impl Body {
                         seg.span,
                         "not declared",
                     );
-                    let local: Vec<String> = s
-                        .homs_out(at)
-                        .iter()
-                        .map(|&h| s.hom(h).name.clone())
-                        .chain(s.attrs_of(at).iter().map(|&a| s.attr(a).name.clone()))
-                        .collect();
+                    let local = arrows_from(s, at);
                     let all: Vec<String> = s.arrow_names().map(String::from).collect();
                     if s.ob_by_name(&seg.text).is_some() {
                         d = d.with_help(format!(
@@ -468,6 +456,23 @@ pub(crate) fn end_name(s: &Schema, e: PathEnd) -> String {
         PathEnd::Ob(o) => s.ob_name(o).to_string(),
         PathEnd::AttrType(t) => s.attrtype(t).name.clone(),
     }
+}
+
+/// The names of the morphisms, then the attributes, that start at `o`.
+pub(crate) fn arrows_from(s: &Schema, o: ObId) -> Vec<String> {
+    let homs = s.homs_out(o).iter().map(|&h| s.hom(h).name.clone());
+    homs.chain(s.attrs_of(o).iter().map(|&a| s.attr(a).name.clone())).collect()
+}
+
+/// The error for a path that goes on after its attribute `a`, at `span`.
+pub(crate) fn after_attribute(s: &Schema, a: AttrId, span: Span) -> Diagnostic {
+    Diagnostic::error(
+        codes::ILL_TYPED_PATH,
+        format!("nothing can follow the attribute `{}`", s.attr(a).name),
+        span,
+        "after an attribute",
+    )
+    .with_note("an attribute ends a path: its values are data, not elements")
 }
 
 /// `a Thing`, `an InOn`.

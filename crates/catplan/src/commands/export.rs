@@ -9,7 +9,7 @@ use super::{input_error, load_cat, no_such_item};
 use crate::cli::{ExportArgs, ExportFormat, Renderer};
 use crate::failure::Failure;
 use crate::format::{dot, gv, rdf, svg};
-use crate::output::emit;
+use crate::output::{emit, to_stdout, write_atomic};
 use catplan_io::{acset_to_json, morphism_to_json, schema_to_json};
 use catplan_lang::{ItemKind, Module, RuleDef};
 use serde_json::{json, Value as Json};
@@ -109,7 +109,8 @@ fn export_pddl(a: &ExportArgs, m: &Module, kind: ItemKind) -> Result<(), Failure
             format!("{}: `{}` is not a problem; PDDL is written for problems", a.file, a.item),
         ));
     };
-    let problem = super::plan::to_plan_problem(m, decl).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
+    let problem =
+        catplan_lang::to_plan_problem(m, decl).map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
     let (domain, task) = catplan_io::pddl::export(&problem, &decl.schema, &decl.name)
         .map_err(|e| input_error(a.json, format!("{}: {e}", a.file)))?;
     let written = match &a.output {
@@ -163,7 +164,7 @@ fn picture(m: &Module, name: &str, kind: ItemKind, to: ExportFormat, renderer: R
 fn write_picture(a: &ExportArgs, kind: ItemKind, bytes: Vec<u8>) -> Result<(), Failure> {
     let png = a.to == ExportFormat::Png;
     if let Some(path) = &a.output {
-        write_bytes_atomic(std::path::Path::new(path), &bytes)
+        write_atomic(std::path::Path::new(path), &bytes)
             .map_err(|e| input_error(a.json, format!("{path}: cannot write: {e}")))?;
     } else if png && (a.json || std::io::IsTerminal::is_terminal(&std::io::stdout())) {
         return Err(input_error(a.json, "a PNG is binary: name a file with -o".into()));
@@ -186,24 +187,9 @@ fn write_picture(a: &ExportArgs, kind: ItemKind, bytes: Vec<u8>) -> Result<(), F
         return emit(None, &format!("{v}\n"));
     }
     if a.output.is_none() {
-        use std::io::Write;
-        let mut out = std::io::stdout().lock();
-        // A closed pipe (`| head`) is not an error.
-        let _ = out.write_all(&bytes).and_then(|_| out.flush());
+        to_stdout(&bytes);
     }
     Ok(())
-}
-
-/// Writes bytes whole: a temporary file beside the target, then a rename.
-fn write_bytes_atomic(path: &std::path::Path, bytes: &[u8]) -> std::io::Result<()> {
-    let dir = path.parent().filter(|d| !d.as_os_str().is_empty()).unwrap_or(std::path::Path::new("."));
-    let name = path.file_name().map(|n| n.to_string_lossy().to_string()).unwrap_or_default();
-    let tmp = dir.join(format!(".{name}.{}.tmp", std::process::id()));
-    let result = std::fs::write(&tmp, bytes).and_then(|_| std::fs::rename(&tmp, path));
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result
 }
 
 fn to_json(m: &Module, name: &str, kind: ItemKind) -> Json {

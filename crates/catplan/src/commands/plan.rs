@@ -4,8 +4,8 @@ use super::{input_error, load_cat, no_such_item};
 use crate::cli::PlanArgs;
 use crate::failure::Failure;
 use crate::output::emit;
-use catplan_lang::{ItemKind, Loaded, Module, ProblemDecl};
-use catplan_plan::{Dedupe, Forbid, Goal, Limits, Pin, Problem, SearchConfig, SearchResult, Status};
+use catplan_lang::{to_plan_problem, ItemKind, Loaded, ProblemDecl};
+use catplan_plan::{Dedupe, Limits, Problem, SearchConfig, SearchResult, Status};
 use serde_json::json;
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -75,41 +75,6 @@ pub(crate) fn find_problem<'a>(
             }
         },
     }
-}
-
-/// Assembles the planner's problem from an elaborated `.cat` problem.
-pub(crate) fn to_plan_problem(module: &Module, decl: &ProblemDecl) -> Result<Problem, String> {
-    let schema = module.schema(&decl.schema).ok_or_else(|| format!("unknown schema `{}`", decl.schema))?.schema.clone();
-    let init = module.instance(&decl.init).ok_or_else(|| format!("unknown instance `{}`", decl.init))?.cset.clone();
-    if !decl.avoid.is_empty() {
-        return Err(format!(
-            "problem `{}`: `avoid` blocks are not supported by the planner yet (use `forbid` for the final state)",
-            decl.name
-        ));
-    }
-    let defs = decl
-        .rules
-        .iter()
-        .map(|r| module.rule(r).ok_or_else(|| format!("unknown rule `{r}`")))
-        .collect::<Result<Vec<_>, _>>()?;
-    let pins = |ps: &[catplan_lang::Pin]| {
-        ps.iter().map(|(ob, part, label)| Pin { ob: *ob, part: *part, label: label.clone() }).collect()
-    };
-    let goal = Goal {
-        pattern: decl.goal.cset.clone(),
-        pins: pins(&decl.goal.pins),
-        forbid: decl
-            .forbid
-            .iter()
-            .map(|f| Forbid { pattern: f.pattern.cset.clone(), map: f.map.clone(), pins: pins(&f.pattern.pins) })
-            .collect(),
-    };
-    let mut problem =
-        Problem::new(schema, init, defs.iter().map(|d| d.rule.clone()).collect(), goal).map_err(|e| e.to_string())?;
-    for (i, d) in defs.iter().enumerate() {
-        problem = problem.with_generator_order(i, d.generator_order()).map_err(|e| e.to_string())?;
-    }
-    Ok(problem)
 }
 
 /// The search configuration the options ask for.

@@ -1,10 +1,11 @@
 //! `catplan validate`: replay a plan on a `.cat` problem and check each step and the goal.
 
-use super::plan::{find_problem, to_plan_problem};
+use super::plan::find_problem;
 use super::{input_error, load_cat};
 use crate::cli::ValidateArgs;
 use crate::failure::Failure;
 use crate::output::{emit, read};
+use catplan_lang::to_plan_problem;
 use serde_json::json;
 
 pub fn run(a: &ValidateArgs) -> Result<(), Failure> {

@@ -3,6 +3,7 @@
 //! deleted parts red and added parts green), run through Debian's `dot` program; and turning
 //! SVG into PNG with whatever rasterizer the machine has.
 
+use super::dot::{digraph, element_id, element_label, hom_edges, q, schema_homs};
 use super::svg::{rule_diagram, schema_layers, Mark};
 use catplan_core::{CSet, Rule, Schema};
 use catplan_lang::element_names;
@@ -11,60 +12,41 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
-/// Escapes a DOT string (without the quotes).
-fn q(s: &str) -> String {
-    let mut out = String::from("\"");
-    for c in s.chars() {
-        match c {
-            '"' => out.push_str("\\\""),
-            '\\' => out.push_str("\\\\"),
-            '\n' => out.push_str("\\n"),
-            '\r' => {}
-            c => out.push(c),
-        }
-    }
-    out.push('"');
-    out
-}
-
-const HEAD: &str = "  rankdir=BT;\n  newrank=true;\n  fontname=\"DejaVu Sans\";\n  node [shape=box, style=\"rounded,filled\", fillcolor=\"#ffffff\", color=\"#5b82b5\", fontname=\"DejaVu Sans\", fontsize=12];\n  edge [fontname=\"DejaVu Sans\", fontsize=10, color=\"#59636e\", fontcolor=\"#424a53\"];\n";
+const HEAD: &str = "  newrank=true;\n  fontname=\"DejaVu Sans\";\n  node [shape=box, style=\"rounded,filled\", fillcolor=\"#ffffff\", color=\"#5b82b5\", fontname=\"DejaVu Sans\", fontsize=12];\n  edge [fontname=\"DejaVu Sans\", fontsize=10, color=\"#59636e\", fontcolor=\"#424a53\"];\n";
 
 /// A schema: object types (with attributes) as boxes, morphisms as arrows.
 pub fn schema_dot(name: &str, s: &Schema) -> String {
-    let mut out = format!("digraph {} {{\n{HEAD}  label={};\n  labelloc=t;\n", q(name), q(&format!("schema {name}")));
-    for o in s.obs() {
-        let mut label = s.ob_name(o).to_string();
-        for &a in s.attrs_of(o) {
-            let _ = write!(label, "\n{} : {}", s.attr(a).name, s.attrtype(s.attr(a).codom).name);
+    digraph(name, &titled(HEAD, &format!("schema {name}")), |out| {
+        for o in s.obs() {
+            let mut label = s.ob_name(o).to_string();
+            for &a in s.attrs_of(o) {
+                let _ = write!(label, "\n{} : {}", s.attr(a).name, s.attrtype(s.attr(a).codom).name);
+            }
+            let _ = writeln!(out, "  {} [label={}];", q(s.ob_name(o)), q(&label));
         }
-        let _ = writeln!(out, "  {} [label={}];", q(s.ob_name(o)), q(&label));
-    }
-    for h in s.homs() {
-        let hom = s.hom(h);
-        let _ = writeln!(out, "  {} -> {} [label={}];", q(s.ob_name(hom.dom)), q(s.ob_name(hom.codom)), q(&hom.name));
-    }
-    out.push_str("}\n");
-    out
+        schema_homs(out, s);
+    })
+}
+
+/// The statements `head`, then a title at the top of the picture.
+fn titled(head: &str, title: &str) -> String {
+    format!("{head}  label={};\n  labelloc=t;\n", q(title))
 }
 
 /// A state's category of elements, one cluster per object type.
 pub fn state_dot(name: &str, x: &CSet) -> String {
     let names = element_names(x);
-    let mut out = format!("digraph {} {{\n{HEAD}", q(name));
-    cset_clusters(&mut out, x, &names, "", &|_, _| Mark::Plain);
-    out.push_str("}\n");
-    out
+    digraph(name, HEAD, |out| cset_clusters(out, x, &names, "", &|_, _| Mark::Plain))
 }
 
 /// A rule as three clusters `I`, `K`, `O`, deleted parts red, added parts green.
 pub fn rule_dot(name: &str, r: &Rule) -> String {
+    digraph(name, &titled(&format!("{HEAD}  compound=true;\n"), &format!("rule {name}")), |out| rule_clusters(out, r))
+}
+
+fn rule_clusters(out: &mut String, r: &Rule) {
     let rd = rule_diagram(r);
     let d = &rd.diagram;
-    let mut out = format!(
-        "digraph {} {{\n{HEAD}  compound=true;\n  label={};\n  labelloc=t;\n",
-        q(name),
-        q(&format!("rule {name}"))
-    );
     let titles = ["I: keep + delete", "K: keep", "O: keep + add"];
     for (i, v) in rd.views.iter().enumerate() {
         let tag = ["I", "K", "O"][i];
@@ -100,8 +82,6 @@ pub fn rule_dot(name: &str, r: &Rule) -> String {
         }
         out.push_str("  }\n");
     }
-    out.push_str("}\n");
-    out
 }
 
 fn mark_style(m: Mark) -> &'static str {
@@ -135,7 +115,7 @@ fn cset_clusters(
 ) {
     let s = x.schema();
     let layers = schema_layers(s);
-    let id = |o: catplan_core::ObId, p: u32| q(&format!("{prefix}{}/{}", s.ob_name(o), p + 1));
+    let id = |o: catplan_core::ObId, p: u32| element_id(s, prefix, o, p);
     for o in s.obs() {
         if x.n_parts(o) == 0 {
             continue;
@@ -148,10 +128,7 @@ fn cset_clusters(
             q(FILLS[o.idx() % FILLS.len()])
         );
         for p in x.parts(o) {
-            let mut label = names[o.idx()][p as usize].clone();
-            for &a in s.attrs_of(o) {
-                let _ = write!(label, "\n{} = {}", s.attr(a).name, x.attr(p, a));
-            }
+            let label = element_label(x, o, p, names[o.idx()][p as usize].clone());
             let _ = writeln!(out, "    {} [label={}{}];", id(o, p), q(&label), mark_style(mark(o, p)));
         }
         out.push_str("  }\n");
@@ -168,16 +145,7 @@ fn cset_clusters(
     for l in by_layer.iter().filter(|l| l.len() > 1) {
         let _ = writeln!(out, "  {{ rank=same; {} }}", l.join("; "));
     }
-    for o in s.obs() {
-        for p in x.parts(o) {
-            for &h in s.homs_out(o) {
-                let t = x.subpart(p, h);
-                if t != catplan_core::UNDEF {
-                    let _ = writeln!(out, "  {} -> {} [label={}];", id(o, p), id(s.hom(h).codom, t), q(&s.hom(h).name));
-                }
-            }
-        }
-    }
+    hom_edges(out, x, prefix, "  ");
 }
 
 /// Where a program is on `PATH`.

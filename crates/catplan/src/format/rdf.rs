@@ -14,7 +14,7 @@
 //!
 //! Characters outside `A-Z a-z 0-9 _ - . ~` in names are percent-encoded (UTF-8).
 
-use catplan_core::{CSet, Schema, Value, ValueType};
+use catplan_core::{CSet, ObId, Schema, Value, ValueType};
 use catplan_lang::element_names;
 use std::fmt::Write;
 
@@ -117,20 +117,22 @@ fn schema_triples(schema: &str, s: &Schema) -> Vec<Triple> {
         out.push((a, b, Obj::Iri(format!("{RDFS}Class"))));
         out.push(label(n));
     }
+    // A morphism or an attribute: a property with its domain and range.
+    let property = |name: &str, dom: ObId, range: String| {
+        let (a, b) = ty(name);
+        [
+            (a.clone(), b, Obj::Iri(format!("{RDF}Property"))),
+            label(name),
+            (a.clone(), format!("{RDFS}domain"), Obj::Iri(schema_iri(schema, s.ob_name(dom)))),
+            (a, format!("{RDFS}range"), Obj::Iri(range)),
+        ]
+    };
     for h in s.homs() {
         let hom = s.hom(h);
-        let (a, b) = ty(&hom.name);
-        out.push((a.clone(), b, Obj::Iri(format!("{RDF}Property"))));
-        out.push(label(&hom.name));
-        out.push((a.clone(), format!("{RDFS}domain"), Obj::Iri(schema_iri(schema, s.ob_name(hom.dom)))));
-        out.push((a, format!("{RDFS}range"), Obj::Iri(schema_iri(schema, s.ob_name(hom.codom)))));
+        out.extend(property(&hom.name, hom.dom, schema_iri(schema, s.ob_name(hom.codom))));
     }
     for at in s.attrs() {
         let attr = s.attr(at);
-        let (a, b) = ty(&attr.name);
-        out.push((a.clone(), b, Obj::Iri(format!("{RDF}Property"))));
-        out.push(label(&attr.name));
-        out.push((a.clone(), format!("{RDFS}domain"), Obj::Iri(schema_iri(schema, s.ob_name(attr.dom)))));
         let range = match s.attrtype(attr.codom).ty {
             ValueType::String => format!("{XSD}string"),
             ValueType::Int => format!("{XSD}integer"),
@@ -138,7 +140,7 @@ fn schema_triples(schema: &str, s: &Schema) -> Vec<Triple> {
             ValueType::Bool => format!("{XSD}boolean"),
             ValueType::Any => format!("{RDFS}Literal"),
         };
-        out.push((a, format!("{RDFS}range"), Obj::Iri(range)));
+        out.extend(property(&attr.name, attr.dom, range));
     }
     out
 }

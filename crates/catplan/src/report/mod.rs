@@ -13,7 +13,7 @@ mod trace;
 
 use crate::format::layout;
 use crate::format::svg::{self, draw_view, ElementsBuilder, Mark, View};
-use catplan_core::{CSet, Morphism};
+use catplan_core::{CSet, Morphism, ObId, Part};
 use catplan_lang::{element_names, Module, ProblemDecl};
 use catplan_plan::{GoalChecker, Problem, SearchResult};
 use std::fmt::Write;
@@ -80,27 +80,10 @@ fn state_svg(x: &CSet, goal: Option<(&CSet, &Morphism)>) -> String {
     let d = b.diagram;
     let mut v = View::empty(d.nodes.len());
     svg::show_parts(&mut v, &d, x, &names, &boxes);
-    let mut goal_edges: Vec<usize> = Vec::new();
-    if let Some((g, m)) = goal {
-        let s = g.schema();
-        for o in s.obs() {
-            for p in g.parts(o) {
-                let from = boxes[o.idx()][m.at(o, p) as usize];
-                v.marks[from] = Mark::Goal;
-                for &h in s.homs_out(o) {
-                    let t = g.subpart(p, h);
-                    if t == catplan_core::UNDEF {
-                        continue;
-                    }
-                    let c = s.hom(h).codom;
-                    let to = boxes[c.idx()][m.at(c, t) as usize];
-                    if let Some(e) = find_edge(&d, from, to, &s.hom(h).name) {
-                        goal_edges.push(e);
-                    }
-                }
-            }
-        }
-    }
+    let goal_edges = match goal {
+        Some((g, m)) => mark_image(&mut v, &d, &boxes, g, |o, p| m.at(o, p), Mark::Goal),
+        None => Vec::new(),
+    };
     let mut seen = vec![false; d.edges.len()];
     for e in edges {
         if !std::mem::replace(&mut seen[e], true) {
@@ -113,6 +96,38 @@ fn state_svg(x: &CSet, goal: Option<(&CSet, &Morphism)>) -> String {
 
 fn find_edge(d: &layout::Diagram, from: usize, to: usize, label: &str) -> Option<usize> {
     d.edges.iter().position(|e| e.from == from && e.to == to && e.label == label)
+}
+
+/// Marks the boxes of the image of `pattern` (part `p` of type `o` goes to `at(o, p)`, drawn
+/// as `boxes`) with `mark`; returns the arrows of the image.
+fn mark_image(
+    v: &mut View,
+    d: &layout::Diagram,
+    boxes: &[Vec<usize>],
+    pattern: &CSet,
+    at: impl Fn(ObId, Part) -> Part,
+    mark: Mark,
+) -> Vec<usize> {
+    let s = pattern.schema();
+    let mut edges = Vec::new();
+    for o in s.obs() {
+        for p in pattern.parts(o) {
+            let from = boxes[o.idx()][at(o, p) as usize];
+            v.marks[from] = mark;
+            for &h in s.homs_out(o) {
+                let t = pattern.subpart(p, h);
+                if t == catplan_core::UNDEF {
+                    continue;
+                }
+                let c = s.hom(h).codom;
+                let to = boxes[c.idx()][at(c, t) as usize];
+                if let Some(e) = find_edge(d, from, to, &s.hom(h).name) {
+                    edges.push(e);
+                }
+            }
+        }
+    }
+    edges
 }
 
 fn picture(d: &layout::Diagram, l: &layout::Layout, v: &View) -> String {
@@ -158,33 +173,10 @@ fn step_svgs(problem: &Problem, s: &Traced) -> (String, String) {
     svg::show_parts(&mut vb, &d, x, &names_x, &bx);
     svg::show_parts(&mut va, &d, y, &names_y, &by);
     // Marks: the match's image, what it deletes, what the rewrite adds.
-    let lhs = &rule.lhs;
-    let ls = lhs.schema();
-    let mut matched_edges: Vec<usize> = Vec::new();
-    for o in ls.obs() {
-        for p in lhs.parts(o) {
-            let from = bx[o.idx()][s.matched.at(o, p) as usize];
-            vb.marks[from] = Mark::Matched;
-            for &h in ls.homs_out(o) {
-                let t = lhs.subpart(p, h);
-                if t == catplan_core::UNDEF {
-                    continue;
-                }
-                let c = ls.hom(h).codom;
-                let to = bx[c.idx()][s.matched.at(c, t) as usize];
-                if let Some(e) = find_edge(&d, from, to, &ls.hom(h).name) {
-                    matched_edges.push(e);
-                }
-            }
-        }
-    }
+    let matched_edges = mark_image(&mut vb, &d, &bx, &rule.lhs, |o, p| s.matched.at(o, p), Mark::Matched);
     let mut deleted = vec![false; n];
-    for &(o, p) in &s.rewritten.deleted {
-        let bi = bx[o.idx()][p as usize];
-        vb.marks[bi] = Mark::Deleted;
-        deleted[bi] = true;
-    }
-    for &(o, p, _) in &s.rewritten.merged {
+    let merged = s.rewritten.merged.iter().map(|&(o, p, _)| (o, p));
+    for (o, p) in s.rewritten.deleted.iter().copied().chain(merged) {
         let bi = bx[o.idx()][p as usize];
         vb.marks[bi] = Mark::Deleted;
         deleted[bi] = true;
