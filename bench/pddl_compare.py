@@ -18,7 +18,9 @@ and records: solved, plan length, VAL's verdict, total wall time of the process 
 parsing, grounding or translation, search) and expansions. Per domain: coverage and the
 geometric mean over commonly solved problems of catplan-best's time / the peer's time.
 Problem sets: IPC generators at growing sizes, and the Taskography problems in
-../shared/benchmarks/taskography (scrub and tiny1 sets first).
+../shared/benchmarks/taskography (all six sets, problem i of each in turn). Expansion rates:
+expansions / the planner's own search time, per problem, and per domain the median ratio of
+catplan's rate to the peer's on the problems both solved with the same kind of search.
 
 Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2200] [--taskography 6]
                                      [--sets ipc,taskography] [--planners a,b,...]
@@ -70,6 +72,7 @@ domain, problem, mode, limit, plan_path = sys.argv[1:6]
 d = pm.Domain(domain)
 p = pm.Problem(d, problem, mode=mode)
 n = [0]
+t0 = time.perf_counter()
 r = pm.gbfs_eager(p, p.get_initial_state(), pm.FFHeuristic(p), max_time_seconds=float(limit),
                   on_expand_state=lambda s: n.__setitem__(0, n[0] + 1))
 solved = str(r.status).lower().endswith("solved") and r.solution is not None
@@ -77,7 +80,8 @@ if solved:
     with open(plan_path, "w") as f:
         for a in r.solution:
             f.write(str(a) + "\n")
-print("MIMIR " + json.dumps({"solved": solved, "expanded": n[0], "status": str(r.status)}))
+search = time.perf_counter() - t0
+print("MIMIR " + json.dumps({"solved": solved, "expanded": n[0], "status": str(r.status), "search": search}))
 """
 
 
@@ -124,13 +128,14 @@ def generate_ipc(work):
     return problems
 
 
-TASKOGRAPHY_SETS = ("taskographyv2tiny1", "taskographyv2tiny10scrub")
+TASKOGRAPHY_SETS = ("taskographyv2tiny1", "taskographyv2tiny10scrub", "taskographyv2tiny10", "taskographyv2medium10",
+                    "taskographyv3tiny10bagslots10", "taskographyv4tiny5")
 # Blind searches cannot solve Taskography problems in a minute: they are not run there.
 BLIND = ("catplan-bfs", "fd-blind")
 
 
 def taskography_problems(n):
-    """Problem i of each set in turn (tiny1, scrub), so a budget cut leaves both sets measured."""
+    """Problem i of each set in turn, so a budget cut leaves every set measured."""
     problems = []
     for i in range(n):
         for s in TASKOGRAPHY_SETS:
@@ -164,7 +169,9 @@ def run_planner(name, tools, runner, domain, problem, limit, work):
     plan = os.path.join(work, f"{name}.plan")
     if os.path.exists(plan):
         os.remove(plan)
-    res = {"solved": False, "length": None, "time": None, "expanded": None}
+    # "search": the planner's own report of its search time (after parsing, grounding or
+    # translation), the denominator of its expansion rate.
+    res = {"solved": False, "length": None, "time": None, "expanded": None, "search": None}
     if name.startswith("catplan"):
         search, h = ("lazy-gbfs", "hff") if name == "catplan-best" else ("bfs", "blind")
         env = dict(os.environ, CATPLAN_BENCH_DOMAIN=domain, CATPLAN_BENCH_PROBLEM=problem, CATPLAN_BENCH_SEARCH=search,
@@ -174,7 +181,7 @@ def run_planner(name, tools, runner, domain, problem, limit, work):
         m = re.search(r"CATPLAN_BENCH (\{.*\})", out)
         if m:
             v = json.loads(m.group(1))
-            res.update(solved=v.get("status") == "solved", expanded=v.get("expanded"))
+            res.update(solved=v.get("status") == "solved", expanded=v.get("expanded"), search=v.get("search_secs"))
             if v.get("status") == "error":
                 res["note"] = v.get("error", "")[:200]
     elif name.startswith("fd"):
@@ -183,14 +190,16 @@ def run_planner(name, tools, runner, domain, problem, limit, work):
         out, code, t = run([sys.executable, fd, "--overall-time-limit", f"{int(limit)}s", "--plan-file", plan] + search
                            + [domain, problem] + tail, limit, cwd=work)
         ex = re.findall(r"Expanded (\d+) state", out)
-        res.update(solved=os.path.exists(plan), expanded=int(ex[-1]) if ex else None)
+        st = re.findall(r"Search time: ([\d.]+)s", out)
+        res.update(solved=os.path.exists(plan), expanded=int(ex[-1]) if ex else None,
+                   search=float(st[-1]) if st else None)
     elif name.startswith("mimir"):
         mode = "lifted" if name == "mimir-lifted" else "grounded"
         out, code, t = run([PY, "-c", MIMIR_SCRIPT, domain, problem, mode, str(limit), plan], limit)
         m = re.search(r"^MIMIR (.*)$", out, re.M)
         if m:
             v = json.loads(m.group(1))
-            res.update(solved=v["solved"], expanded=v["expanded"])
+            res.update(solved=v["solved"], expanded=v["expanded"], search=v.get("search"))
     elif name == "pyperplan":
         local = os.path.join(work, "pp-" + os.path.basename(problem))
         shutil.copyfile(problem, local)
@@ -199,7 +208,9 @@ def run_planner(name, tools, runner, domain, problem, limit, work):
         if os.path.exists(soln):
             shutil.move(soln, plan)
         ex = re.findall(r"(\d+) Nodes expanded", out)
-        res.update(solved=os.path.exists(plan), expanded=int(ex[-1]) if ex else None)
+        st = re.findall(r"Search time: ([\d.]+)", out)
+        res.update(solved=os.path.exists(plan), expanded=int(ex[-1]) if ex else None,
+                   search=float(st[-1]) if st else None)
     res["time"] = t
     if not res["solved"] and "note" not in res and t < limit:
         last = [l for l in out.strip().splitlines() if l.strip()][-1:] or [f"exit code {code}"]
@@ -216,6 +227,48 @@ def run_planner(name, tools, runner, domain, problem, limit, work):
 
 def geomean(xs):
     return math.exp(sum(math.log(x) for x in xs) / len(xs)) if xs else None
+
+
+def fmt(v, spec):
+    return "" if v is None else format(v, spec)
+
+
+def rate(x):
+    """Expansions per second of search, if the planner reported both."""
+    if x.get("expanded") and x.get("search"):
+        return x["expanded"] / max(x["search"], 1e-3)
+    return None
+
+
+# (catplan planner, peer, what the pair shares): expansion rates compared where the searches
+# are alike.
+RATE_PAIRS = [("catplan-bfs", "fd-blind", "blind search: breadth-first vs A* with h=0, same states"),
+              ("catplan-best", "fd-lama", "GBFS with a relaxed-plan heuristic (lama adds landmarks)"),
+              ("catplan-best", "mimir-lifted", "GBFS with FF, lifted successors"),
+              ("catplan-best", "mimir-grounded", "GBFS with FF, grounded successors")]
+
+
+def rate_table(results, domains):
+    """Per domain and planner pair: the median of catplan's expansion rate / the peer's."""
+    lines = ["## Expansion rates", "", "Median over the problems both solved of catplan's expansions per second of "
+             "search / the peer's (above 1: catplan expands faster), with the number of problems and catplan's "
+             "median rate.", "", "| domain | " + " | ".join(f"{a} / {b}" for a, b, _ in RATE_PAIRS) + " |",
+             "|---|" + "---|" * len(RATE_PAIRS)]
+    for d in domains:
+        cells = []
+        for a, b, _ in RATE_PAIRS:
+            pairs = [(rate(r["runs"][a]), rate(r["runs"][b])) for r in results if r["set"] == d
+                     and r["runs"].get(a, {}).get("solved") and r["runs"].get(b, {}).get("solved")]
+            pairs = [(x, y) for x, y in pairs if x and y]
+            if not pairs:
+                cells.append("–")
+                continue
+            ratio = sorted(x / y for x, y in pairs)[len(pairs) // 2]
+            mine = sorted(x for x, _ in pairs)[len(pairs) // 2]
+            cells.append(f"×{ratio:.2g} (n={len(pairs)}, {mine:,.0f}/s)")
+        lines.append(f"| {d} | " + " | ".join(cells) + " |")
+    lines += ["", "Pairs: " + "; ".join(f"{a} / {b}: {why}" for a, b, why in RATE_PAIRS) + ".", ""]
+    return lines
 
 
 def report(results, args, skipped, elapsed):
@@ -248,15 +301,17 @@ def report(results, args, skipped, elapsed):
         lines.append(f"| {d} | {len(rs)} | " + " | ".join(cells) + " |")
     lines += ["", "Cells: problems solved / problems run (– not run), and in parentheses the time ratio "
               "catplan-best / peer.", ""]
-    lines += ["## Per problem", "", "| problem | planner | solved | length | VAL | time (s) | expanded |",
-              "|---|---|---|---|---|---|---|"]
+    lines += rate_table(results, domains)
+    lines += ["## Per problem", "", "| problem | planner | solved | length | VAL | time (s) | expanded | search (s) "
+              "| expansions/s |", "|---|---|---|---|---|---|---|---|---|"]
     for r in results:
         for p in PLANNERS:
             x = r["runs"].get(p)
             if x is None:
                 continue
             lines.append(f"| {r['set']}/{r['name']} | {p} | {'yes' if x['solved'] else 'no'} | {x['length'] or ''} | "
-                         f"{x.get('val', '')} | {x['time']:.2f} | {x['expanded'] if x['expanded'] is not None else ''} |"
+                         f"{x.get('val', '')} | {x['time']:.2f} | {x['expanded'] if x['expanded'] is not None else ''} | "
+                         f"{fmt(x.get('search'), '.2f')} | {fmt(rate(x), '.0f')} |"
                          + (f" {x['note']}" if x.get("note") else ""))
     if skipped:
         lines += ["", f"Left out for the budget: {len(skipped)} runs ({', '.join(skipped[:20])}"
