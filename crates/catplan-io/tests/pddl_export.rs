@@ -70,22 +70,32 @@ fn the_kitchen_exports_with_its_implied_facts_spelled_out() {
     for want in [
         "breadloaf - thing",
         "(slice_of ?x - breadslice ?y - breadloaf)",
-        "(name ?x - thing ?v - name)",
+        "(name_ ?x - thing ?v - name_)",
         "(InOn ?x1 - thing ?x2 - thing)",
     ] {
         assert!(d.contains(want), "missing `{want}` in\n{d}");
     }
-    for want in ["(slice_of s0 bread)", "(name bread v_bread)", "(InOn bread counter)", "(exists ("] {
+    for want in ["(slice_of s0 bread)", "(name_ bread v_bread)", "(InOn bread counter)", "(exists ("] {
         assert!(p.contains(want), "missing `{want}` in\n{p}");
     }
-    // The negative condition needs `exists`, which catplan's import refuses: check the
-    // export against Fast Downward instead (it reads ADL).
+    // The negative condition needs `exists`: check the export against Fast Downward (it reads
+    // ADL); `pddl_exists.rs` imports it back.
     assert!(d.contains("(not (exists (?thing4 - thing) (and (InOn ?thing4 ?loaf)"), "{d}");
     if let Some(fd) = fast_downward_tool() {
         let (dp, pp) = (scratch("kitchen-domain.pddl"), scratch("kitchen-problem.pddl"));
         std::fs::write(&dp, &d).unwrap();
         std::fs::write(&pp, &p).unwrap();
         assert_eq!(Some(fd_optimal_cost(&fd, &dp, &pp) as f64), optimal(&k), "{d}\n{p}");
+    }
+}
+
+#[test]
+fn export_is_deterministic() {
+    // Hash maps iterate in a different order in each instance; the text must not.
+    let k = kitchen();
+    let first = export(&k, "kitchen", "serve").unwrap();
+    for _ in 0..8 {
+        assert_eq!(export(&k, "kitchen", "serve").unwrap(), first);
     }
 }
 

@@ -231,7 +231,12 @@ fn unsupported_constructs_are_refused_at_their_place() {
         ("(:action a :parameters (?x) :effect (when (p ?x) (q ?x)))", "conditional effects (`when`)", (3, 39)),
         ("(:action a :parameters (?x) :effect (forall (?y) (q ?y)))", "universally quantified effects (`forall`)", (3, 39)),
         ("(:action a :parameters (?x) :precondition (or (p ?x) (q ?x)) :effect (q ?x))", "disjunctive preconditions (`or`)", (3, 45)),
-        ("(:action a :parameters (?x) :precondition (exists (?y) (p ?y)) :effect (q ?x))", "existential preconditions (`exists`)", (3, 45)),
+        ("(:action a :parameters (?x) :precondition (forall (?y) (p ?y)) :effect (q ?x))", "universal preconditions (`forall`)", (3, 45)),
+        ("(:action a :parameters (?x) :precondition (imply (p ?x) (q ?x)) :effect (q ?x))", "implications in preconditions (`imply`)", (3, 45)),
+        ("(:action a :parameters (?x) :precondition (exists (?y) (or (p ?y) (q ?y))) :effect (q ?x))", "disjunctive preconditions (`or`)", (3, 58)),
+        ("(:action a :parameters (?x) :precondition (not (exists (?y) (and (p ?y) (not (q ?y))))) :effect (q ?x))", "nested negations (`not` inside a negated `and` or `exists`, other than `(not (= ...))`)", (3, 75)),
+        ("(:action a :parameters (?x) :precondition (not (exists (?y) (forall (?z) (p ?z)))) :effect (q ?x))", "universal preconditions (`forall`)", (3, 63)),
+        ("(:action a :parameters (?x) :precondition (not (and (p ?x) (= ?x ?x))) :effect (q ?x))", "equalities inside a negated `and` or `exists`", (3, 62)),
         ("(:action a :parameters (?x) :effect (increase (fuel) 1))", "numeric effects (numeric fluents)", (3, 39)),
         ("(:action a :parameters (?x) :precondition (> (fuel) 1) :effect (q ?x))", "numeric conditions (numeric fluents)", (3, 45)),
         ("(:derived (p ?x) (q ?x))", "derived predicates (`:derived`)", (3, 3)),
@@ -299,4 +304,26 @@ fn taskography_makes_no_needless_structure_and_solves() {
     let r = plan(&task.problem, &c).unwrap();
     assert!(r.solved());
     validate(&task.problem, &r.steps).unwrap();
+}
+
+#[test]
+fn validation_checks_negative_conditions_where_parameters_coincide() {
+    // `(not (p ?x ?y))` with `(p a a)`: binding both parameters to `a` is not applicable, and
+    // the validator must see that (its negative conditions match as freely as the planner's).
+    let d = "(define (domain d) (:requirements :strips :negative-preconditions) (:predicates (p ?x ?y) (done))
+      (:action act :parameters (?x ?y) :precondition (not (p ?x ?y)) :effect (done)))";
+    let p = "(define (problem q) (:domain d) (:objects a) (:init (p a a)) (:goal (done)))";
+    let task = load(d, p).unwrap();
+    assert_eq!(solve(&task).status, catplan_plan::Status::Unsolvable);
+    for rule in &task.problem.rules {
+        let names: Vec<String> = rule
+            .lhs
+            .schema()
+            .obs()
+            .flat_map(|o| rule.lhs.parts(o).filter_map(move |x| rule.lhs.label(o, x).map(String::from)))
+            .collect();
+        let args: Vec<String> = names.iter().map(|n| format!("{n}=a")).collect();
+        let steps = catplan_plan::parse_plan(&format!("{}({})", rule.name, args.join(", "))).unwrap();
+        assert!(catplan_plan::validate(&task.problem, &steps).is_err(), "rule {} accepted", rule.name);
+    }
 }

@@ -328,7 +328,8 @@ fn describe(r: &Rule, x: &CSet, v: &Violation) -> String {
     }
 }
 
-/// Whether the match extends monically to the rule's `i`-th negative condition.
+/// Whether the match extends to the rule's `i`-th negative condition (injectively on the
+/// object types the condition says, as the core's matcher does).
 pub(crate) fn nac_holds(r: &Rule, i: usize, x: &CSet, m: &Match) -> bool {
     let nac = &r.nacs[i];
     let s = r.lhs.schema();
@@ -362,6 +363,7 @@ pub(crate) fn nac_holds(r: &Rule, i: usize, x: &CSet, m: &Match) -> bool {
             }
         }
     }
-    let plan = SearchPlan::compile_with_vars(&nac.n, &HomOptions::monic(), &bound, &bound_vars);
+    let opts = HomOptions { monic: nac.monic.clone(), ..Default::default() };
+    let plan = SearchPlan::compile_with_vars(&nac.n, &opts, &bound, &bound_vars);
     plan.run_with_vars(x, &values, &vars, None, &mut |_| ControlFlow::Break(())).is_break()
 }

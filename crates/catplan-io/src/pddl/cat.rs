@@ -2,11 +2,20 @@
 //! rule per translated rule and the problem, so that `catplan import` gives a file that
 //! `catplan check` and `catplan plan` read back to the same task.
 //!
-//! Two things the language says differently from the translation, both noted in the file
-//! where they arise:
-//! - a `forbid` block matches injectively, while the translation's negative conditions may
-//!   land on a matched fact; this differs only for a rule whose negative atom can coincide
-//!   with one of its positive preconditions under some identification of its parameters;
+//! A `forbid` block's own generators are new objects, distinct from the match and from each
+//! other; the translation's negative conditions forbid every binding of their variables. So
+//! each negative condition is written as one block per way its variables may be the same
+//! objects as others (each a rule or goal variable, or an earlier variable of the block).
+//!
+//! Three things the language says differently from the translation, noted in the file where
+//! they arise:
+//! - a `forbid` block matches injectively, the rule's variables and facts included, while the
+//!   translation's negative conditions are matched freely: where two variables of a rule are
+//!   one object, or a negative atom is one of the rule's precondition facts, the file checks
+//!   less than the import;
+//! - a goal variable cannot be pinned inside a `forbid` block, so where a goal variable may
+//!   be an object that only a negative goal condition names, that case is left out; nor can a
+//!   block say that its elements differ from an object it names in no fact;
 //! - `nonmonic x, y` names generators, so an inequality between variables whose shared table
 //!   also holds elements implied by other variables cannot be said exactly.
 //!
@@ -14,15 +23,18 @@
 //! all objects ([`super::LoadOptions::identify_objects`]); a `.cat` problem identifies them up
 //! to renamings of the objects its goal does not name, which plans the same costs, slower.
 
+use super::lower::{free_nac, identifications, nac_of, Compat, Cond, Nac, Var};
 use super::names::{cat_ident, Names};
 use super::normalize::NAtom;
 use super::translate::{isa_path, RuleInfo};
+use super::variants::{Proto, MAX_VARIANTS};
 use super::PddlTask;
 use catplan_core::{HomId, ObSet};
 use std::fmt::Write;
 
 /// How the `.cat` text names one object or variable: its generators (one per most specific
 /// type, the first carrying the name) and their types.
+#[derive(Clone)]
 struct Gens {
     /// `(generator, type)` per most specific type.
     bottoms: Vec<(String, usize)>,
@@ -42,12 +54,15 @@ impl Gens {
 
 struct Writer<'a> {
     t: &'a PddlTask,
+    compat: Compat,
+    /// Whether the goal is being written (its facts are named `g`, `g_2`, ...).
+    in_goal: bool,
     out: String,
 }
 
 /// Returns the `.cat` text of a translated task.
 pub(crate) fn write(t: &PddlTask) -> String {
-    let mut w = Writer { t, out: String::new() };
+    let mut w = Writer { t, compat: Compat::new(&t.task), in_goal: false, out: String::new() };
     w.all();
     w.out
 }
@@ -185,45 +200,174 @@ impl Writer<'_> {
         self.line(1, &format!("init {iname}"));
         let rules: Vec<&str> = self.t.rules.iter().map(|r| r.name.as_str()).collect();
         self.line(1, &format!("rules {}", rules.join(", ")));
+        self.in_goal = true;
+        self.goal(&objs, unit.as_deref());
+        self.line(0, "}");
+    }
+
+    /// The goal block and a `forbid` block per forbidden extension; `objs` are the objects'
+    /// generators in the instance.
+    fn goal(&mut self, objs: &[Option<Gens>], unit: Option<&str>) {
         let label_gens = |o: usize| -> Gens {
             let g = objs[o].as_ref().expect("goal objects have elements");
             Gens { bottoms: g.bottoms.iter().map(|(n, t)| (format!("@{n}"), *t)).collect() }
         };
-        let mut gnames = Names::new();
-        let unit_label = unit.as_ref().map(|u| format!("@{u}"));
+        let unit_label = unit.map(|u| format!("@{u}"));
+        let mut names = Names::new();
+        let Some(gp) = &self.t.goal else {
+            self.line(1, "goal {");
+            self.line(1, "}");
+            self.line(1, "# The goal can never hold (it asks for two different objects to be one, or for a fact and its negation).");
+            self.line(1, "forbid {");
+            self.line(1, "}");
+            return;
+        };
+        let c = &gp.cond;
+        let vars: Vec<Gens> = c
+            .vars
+            .iter()
+            .map(|v| match v.constant {
+                Some(o) => label_gens(o),
+                None => self.new_gens(v, &mut names),
+            })
+            .collect();
         self.line(1, "goal {");
-        for a in &task.goal_pos {
-            let gens: Vec<Gens> = a.args.iter().map(|&o| label_gens(o)).collect();
-            let refs: Vec<&Gens> = gens.iter().collect();
-            let g = gnames.fresh("g");
-            let line = self.fact(&g, a.pred, &refs, unit_label.as_deref());
-            self.line(2, &line);
+        for (v, g) in c.vars.iter().zip(&vars) {
+            if v.constant.is_none() {
+                self.declare(2, g);
+            }
+        }
+        let pre: Vec<&NAtom<usize>> = c.pre.iter().collect();
+        for l in self.facts(&pre, &vars, &mut names, unit_label.as_deref()) {
+            self.line(2, &l);
         }
         self.line(1, "}");
-        for a in &task.goal_neg {
-            let gens: Vec<Gens> = a.args.iter().map(|&o| label_gens(o)).collect();
-            let refs: Vec<&Gens> = gens.iter().collect();
-            let g = gnames.fresh("g");
-            let line = self.fact(&g, a.pred, &refs, unit_label.as_deref());
-            self.line(1, "forbid {");
-            self.line(2, &line);
-            self.line(1, "}");
+        for nac in &gp.forbids {
+            let pinned = nac.own.iter().zip(&nac.same).find(|(o, s)| o.constant.is_some() && s.is_some());
+            if let Some((o, _)) = pinned {
+                let line = format!("# note: the import also forbids this where a goal variable is `{}`, which a `forbid` block cannot say", o.name);
+                self.line(1, &line);
+                continue;
+            }
+            let n = c.vars.len();
+            let unsaid = nac
+                .own
+                .iter()
+                .enumerate()
+                .find(|&(k, o)| o.constant.is_some() && !nac.atoms.iter().any(|a| a.args.contains(&(n + k))));
+            if let Some((_, o)) = unsaid {
+                let line =
+                    format!("# note: this block cannot say that its elements differ from the object `{}`", o.name);
+                self.line(1, &line);
+            }
+            self.forbid(nac, &vars, &mut names, unit_label.as_deref(), &label_gens);
         }
-        if task.goal_false {
-            self.line(1, "# The goal compares two different objects with `=`: it can never hold.");
-            self.line(1, "forbid {");
-            self.line(1, "}");
+    }
+
+    /// Fresh generators for a variable of a rule or the goal, one per most specific type.
+    fn new_gens(&self, v: &Var, names: &mut Names) -> Gens {
+        let base = names.fresh(&cat_ident(&v.name));
+        self.gens_named(&v.types, base, names)
+    }
+
+    /// Generators for something of the given types, the first named `base`, the others fresh.
+    fn gens_named(&self, types: &[usize], base: String, names: &mut Names) -> Gens {
+        let bottoms = self.t.layout.bottoms(&self.t.task, types);
+        let bottoms = bottoms
+            .iter()
+            .enumerate()
+            .map(|(k, &b)| (if k == 0 { base.clone() } else { names.fresh(&format!("{base}__{}", k + 1)) }, b))
+            .collect();
+        Gens { bottoms }
+    }
+
+    /// The generators of the own term `k` of `nac`, a free variable: new ones, or, the same
+    /// object as an earlier term, that term's and a new one for each most specific type of its
+    /// own that they lack; `all` holds the generators of the terms before it.
+    fn own_gens(&self, nac: &Nac, k: usize, v: &Var, all: &[Gens], names: &mut Names) -> Gens {
+        let Some(t) = nac.same[k] else { return self.new_gens(v, names) };
+        let task = &self.t.task;
+        let target = &all[t];
+        let mut bottoms = target.bottoms.clone();
+        for b in self.t.layout.bottoms(task, &v.types) {
+            if !target.bottoms.iter().any(|&(_, tb)| task.is_subtype(tb, b)) {
+                bottoms.push((names.fresh(&format!("{}__{}", cat_ident(&v.name), bottoms.len() + 1)), b));
+            }
         }
-        self.line(0, "}");
+        Gens { bottoms }
+    }
+
+    /// Declares a term's generators and ties them together.
+    fn declare(&mut self, indent: usize, g: &Gens) {
+        let (name, b) = &g.bottoms[0];
+        let ob = self.t.problem.schema.ob_name(self.t.layout.type_ob[*b].expect("kept")).to_string();
+        self.line(indent, &format!("{name} : {ob}"));
+        self.extra_bottoms(indent, g);
+    }
+
+    /// `name : pred { leg = path, ... }` for each atom, with fresh names (`f`, `f_2`, ...; in
+    /// the goal, `g`, `g_2`, ...).
+    fn facts(&self, list: &[&NAtom<usize>], terms: &[Gens], names: &mut Names, unit: Option<&str>) -> Vec<String> {
+        let base = if self.in_goal { "g" } else { "f" };
+        list.iter()
+            .map(|a| {
+                let args: Vec<&Gens> = a.args.iter().map(|&v| &terms[v]).collect();
+                let f = names.fresh(base);
+                self.fact(&f, a.pred, &args, unit)
+            })
+            .collect()
+    }
+
+    /// A `forbid` block for `nac` over the terms `outer` (it declares the own terms it makes
+    /// new); `constant` gives the generators of an object, for the goal's own objects.
+    fn forbid(
+        &mut self,
+        nac: &Nac,
+        outer: &[Gens],
+        names: &mut Names,
+        unit: Option<&str>,
+        constant: &dyn Fn(usize) -> Gens,
+    ) {
+        let mut all: Vec<Gens> = outer.to_vec();
+        let mut declared = Vec::new();
+        for (k, v) in nac.own.iter().enumerate() {
+            let g = match v.constant {
+                Some(o) => constant(o),
+                None => self.own_gens(nac, k, v, &all, names),
+            };
+            let known = nac.same[k].map_or(0, |t| all[t].bottoms.len());
+            if v.constant.is_none() {
+                declared.push((known, g.clone()));
+            }
+            all.push(g);
+        }
+        self.line(1, "forbid {");
+        for (known, g) in &declared {
+            if *known == 0 {
+                self.declare(2, g);
+            } else {
+                self.tie(2, &g.bottoms[0], &g.bottoms[*known..]);
+            }
+        }
+        let atoms: Vec<&NAtom<usize>> = nac.atoms.iter().collect();
+        for l in self.facts(&atoms, &all, names, unit) {
+            self.line(2, &l);
+        }
+        self.line(1, "}");
     }
 
     /// Declares an object's other most specific elements and ties them to the main one.
     fn extra_bottoms(&mut self, indent: usize, g: &Gens) {
+        self.tie(indent, &g.bottoms[0], &g.bottoms[1..]);
+    }
+
+    /// Declares the elements `extra` and ties each to `main` along the is-a morphisms, where
+    /// their types meet.
+    fn tie(&mut self, indent: usize, main: &(String, usize), extra: &[(String, usize)]) {
         let task = &self.t.task;
-        for (name, b) in g.bottoms.iter().skip(1) {
+        for (name, b) in extra {
             let ob = self.t.problem.schema.ob_name(self.t.layout.type_ob[*b].expect("kept")).to_string();
             self.line(indent, &format!("{name} : {ob}"));
-            let main = &g.bottoms[0];
             let common: Vec<usize> = self
                 .t
                 .layout
@@ -263,9 +407,7 @@ impl Writer<'_> {
 
     fn rule(&mut self, sname: &str, r: &RuleInfo) {
         let task = &self.t.task;
-        let layout = &self.t.layout;
         let schema = self.t.problem.schema.clone();
-        let rule = self.t.problem.rules.iter().find(|x| x.name == r.name).expect("a rule of the problem");
         let p = &r.proto;
         let action = &task.actions[p.action];
         let params: Vec<&str> = p.param_vars.iter().map(|&v| r.gens[v].as_str()).collect();
@@ -279,88 +421,83 @@ impl Writer<'_> {
             names.reserve(schema.ob_name(o));
         }
         let vars: Vec<Gens> = p
+            .cond
             .vars
             .iter()
-            .enumerate()
-            .map(|(v, var)| {
-                let bottoms = layout.bottoms(task, &var.types);
-                Gens {
-                    bottoms: bottoms
-                        .iter()
-                        .enumerate()
-                        .map(|(k, &b)| {
-                            (
-                                if k == 0 {
-                                    r.gens[v].clone()
-                                } else {
-                                    names.fresh(&format!("{}__{}", r.gens[v], k + 1))
-                                },
-                                b,
-                            )
-                        })
-                        .collect(),
-                }
-            })
+            .zip(&r.gens)
+            .map(|(var, g)| self.gens_named(&var.types, g.clone(), &mut names))
             .collect();
-        let nullary = p.pre.iter().chain(&p.add).chain(&p.neg).any(|a| a.args.is_empty());
+        let neg_atoms = p.cond.neg.iter().flat_map(|g| &g.atoms);
+        let nullary = p.cond.pre.iter().chain(&p.add).chain(neg_atoms).any(|a| a.args.is_empty());
         let unit = nullary.then(|| names.fresh("unit"));
-        let facts = |list: &[&NAtom<usize>], names: &mut Names, w: &Writer<'_>| -> Vec<String> {
-            list.iter()
-                .map(|a| {
-                    let args: Vec<&Gens> = a.args.iter().map(|&v| &vars[v]).collect();
-                    let f = names.fresh("f");
-                    w.fact(&f, a.pred, &args, unit.as_deref())
-                })
-                .collect()
-        };
+        self.keep_block(p, &vars, &mut names, unit.as_deref());
+        for (what, list) in [("delete", &p.del), ("add", &p.add)] {
+            if list.is_empty() {
+                continue;
+            }
+            self.line(1, &format!("{what} {{"));
+            let atoms: Vec<&NAtom<usize>> = list.iter().collect();
+            for l in self.facts(&atoms, &vars, &mut names, unit.as_deref()) {
+                self.line(2, &l);
+            }
+            self.line(1, "}");
+        }
+        self.rule_forbids(&p.cond, &vars, &mut names, unit.as_deref());
+        self.matching(r);
+        let cost = if p.cost.fract() == 0.0 { format!("{}", p.cost as i64) } else { format!("{}", p.cost) };
+        self.line(1, &format!("cost {cost}"));
+        self.line(0, "}");
+    }
+
+    /// The `keep` block: the variables (with the markers of constants) and the kept facts.
+    fn keep_block(&mut self, p: &Proto, vars: &[Gens], names: &mut Names, unit: Option<&str>) {
+        let layout = &self.t.layout;
+        let schema = self.t.problem.schema.clone();
         self.line(1, "keep {");
-        for (v, var) in p.vars.iter().enumerate() {
-            let (g, b) = &vars[v].bottoms[0];
-            let ob = schema.ob_name(layout.type_ob[*b].expect("kept")).to_string();
-            self.line(2, &format!("{g} : {ob}"));
-            self.extra_bottoms(2, &vars[v]);
+        for (var, g) in p.cond.vars.iter().zip(vars) {
+            self.declare(2, g);
             if let Some(c) = var.constant {
                 let (mob, h, mt) = layout.marker[c].expect("constants of rules have markers");
-                let m = names.fresh(&format!("is_{g}"));
-                let line = format!("{m} : {} {{ {} = {} }}", schema.ob_name(mob), self.hom(h), vars[v].path(self, mt));
+                let m = names.fresh(&format!("is_{}", g.bottoms[0].0));
+                let line = format!("{m} : {} {{ {} = {} }}", schema.ob_name(mob), self.hom(h), g.path(self, mt));
                 self.line(2, &line);
             }
         }
-        if let (Some(u), Some(uob)) = (&unit, layout.unit) {
+        if let (Some(u), Some(uob)) = (unit, layout.unit) {
             self.line(2, &format!("{u} : {}", schema.ob_name(uob)));
         }
-        let kept: Vec<&NAtom<usize>> = p.pre.iter().filter(|a| !p.del.contains(a)).collect();
-        for l in facts(&kept, &mut names, self) {
+        let kept: Vec<&NAtom<usize>> = p.cond.pre.iter().filter(|a| !p.del.contains(a)).collect();
+        for l in self.facts(&kept, vars, names, unit) {
             self.line(2, &l);
         }
         self.line(1, "}");
-        let del: Vec<&NAtom<usize>> = p.del.iter().collect();
-        if !del.is_empty() {
-            self.line(1, "delete {");
-            for l in facts(&del, &mut names, self) {
-                self.line(2, &l);
+    }
+
+    /// One `forbid` block per identification of each negative condition's own variables (a
+    /// block's own generators are new and distinct from the match and each other).
+    fn rule_forbids(&mut self, c: &Cond, vars: &[Gens], names: &mut Names, unit: Option<&str>) {
+        for neg in &c.neg {
+            let no_constants =
+                |_: usize| -> Gens { unreachable!("the negative conditions of rules name no objects of their own") };
+            let Some(ids) = identifications(&self.t.task, &self.compat, c, neg, MAX_VARIANTS) else {
+                self.line(1, "# note: a negative condition whose variables may coincide in too many ways is written once, its variables new and distinct");
+                self.forbid(&free_nac(neg), vars, names, unit, &no_constants);
+                continue;
+            };
+            for same in ids {
+                let Some(nac) = nac_of(&self.t.task, c, neg, &same) else { continue };
+                if nac.atoms.iter().any(|a| c.pre.iter().any(|q| q.pred == a.pred)) {
+                    self.line(1, "# note: this block matches injectively; the import's condition also catches a precondition fact, should one coincide with it");
+                }
+                self.forbid(&nac, vars, names, unit, &no_constants);
             }
-            self.line(1, "}");
         }
-        let add: Vec<&NAtom<usize>> = p.add.iter().collect();
-        if !add.is_empty() {
-            self.line(1, "add {");
-            for l in facts(&add, &mut names, self) {
-                self.line(2, &l);
-            }
-            self.line(1, "}");
-        }
-        for a in &p.neg {
-            if p.pre.iter().any(|q| q.pred == a.pred) {
-                self.line(1, "# note: this block matches injectively; the import's condition also catches a precondition fact, should one coincide with it");
-            }
-            self.line(1, "forbid {");
-            for l in facts(&[a], &mut names, self) {
-                self.line(2, &l);
-            }
-            self.line(1, "}");
-        }
-        // Matches need not be injective, except where an inequality says so.
+    }
+
+    /// Matches need not be injective, except where an inequality says so.
+    fn matching(&mut self, r: &RuleInfo) {
+        let schema = self.t.problem.schema.clone();
+        let rule = self.t.problem.rules.iter().find(|x| x.name == r.name).expect("a rule of the problem");
         let monic: Vec<catplan_core::ObId> = match &rule.monic {
             ObSet::Some(v) => v.clone(),
             ObSet::All => schema.obs().collect(),
@@ -381,8 +518,5 @@ impl Writer<'_> {
         if inexact {
             self.line(1, "# note: an inequality's table also holds elements that other variables imply; the import lets those coincide with either side, which `nonmonic` cannot say");
         }
-        let cost = if p.cost.fract() == 0.0 { format!("{}", p.cost as i64) } else { format!("{}", p.cost) };
-        self.line(1, &format!("cost {cost}"));
-        self.line(0, "}");
     }
 }

@@ -17,7 +17,7 @@ use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::names::{pddl_ident, Names};
 use catplan_core::{AttrId, CSet, HomId, Morphism, ObId, ObSet, Part, Schema, Value};
 use catplan_plan::Problem;
-use std::collections::HashMap;
+use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write;
 
 fn refuse(msg: impl Into<String>) -> PddlError {
@@ -36,7 +36,8 @@ struct Reading {
     pred_of_hom: Vec<String>,
     pred_of_attr: Vec<String>,
     value_type: Vec<String>,
-    values: HashMap<(u32, String), String>,
+    /// Attribute values as PDDL objects, by type and value (sorted, so the output is stable).
+    values: BTreeMap<(u32, String), String>,
     value_names: Names,
     requirements: Vec<&'static str>,
 }
@@ -448,7 +449,7 @@ fn read_schema(problem: &Problem) -> Result<Reading, PddlError> {
         pred_of_hom,
         pred_of_attr,
         value_type,
-        values: HashMap::new(),
+        values: BTreeMap::new(),
         value_names: Names::case_insensitive(),
         requirements: Vec::new(),
     })

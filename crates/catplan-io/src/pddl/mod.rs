@@ -1,5 +1,6 @@
 //! PDDL in and out: a STRIPS domain and problem (with typing, `either`, negative
-//! preconditions, equality, constants and constant action costs) become a catplan
+//! preconditions, equality, constants, `exists` in preconditions and goals, and constant
+//! action costs) become a catplan
 //! [`Problem`]: types are object types with is-a morphisms to their parents, each predicate a
 //! relation object declared unique (its facts are its elements), each action one or more DPO
 //! rules, the goal a pattern pinned to the goal's objects. Plans come back as IPC plan files
@@ -25,8 +26,10 @@
 //! ```
 
 mod cat;
+mod condition;
 mod error;
 mod export;
+mod lower;
 mod names;
 mod normalize;
 mod translate;
@@ -36,6 +39,7 @@ pub use error::{PddlError, PddlErrorKind, PddlFile};
 pub use export::export;
 
 use catplan_plan::{PlanStep, Problem};
+use lower::GoalProto;
 use normalize::NTask;
 use translate::{Layout, RuleInfo};
 
@@ -51,14 +55,16 @@ pub struct PddlTask {
     task: NTask,
     layout: Layout,
     rules: Vec<RuleInfo>,
+    /// The lowered goal (`None`: it never holds).
+    goal: Option<GoalProto>,
 }
 
 /// Reads a PDDL domain and problem and translates them into a catplan problem.
 ///
 /// # Errors
 /// A [`PddlError`] at its place in one of the two texts: syntax errors, constructs outside the
-/// supported fragment (conditional effects, quantifiers, disjunctions, numeric fluents,
-/// derived predicates, durative actions, ...), undeclared names and ill-typed arguments.
+/// supported fragment (conditional effects, `forall`, disjunctions, numeric fluents, derived
+/// predicates, durative actions, ...), undeclared names and ill-typed arguments.
 pub fn load(domain_src: &str, problem_src: &str) -> Result<PddlTask, PddlError> {
     load_with(domain_src, problem_src, &LoadOptions::default())
 }
@@ -87,8 +93,10 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
     let d = catplan_pddl::parse_domain(domain_src).map_err(|e| PddlError::syntax(PddlFile::Domain, e))?;
     let p = catplan_pddl::parse_problem(problem_src).map_err(|e| PddlError::syntax(PddlFile::Problem, e))?;
     let task = normalize::normalize(&d, domain_src, &p, problem_src)?;
-    let protos = variants::all_protos(&task, domain_src)?;
-    let t = translate::translate(&task, protos, options.identify_objects);
+    let compat = lower::Compat::new(&task);
+    let protos = variants::all_protos(&task, &compat, domain_src)?;
+    let goal = lower::goal_proto(&task, &compat, problem_src)?;
+    let t = translate::translate(&task, protos, goal.as_ref(), options.identify_objects);
     Ok(PddlTask {
         problem: t.problem,
         domain_name: task.domain_name.clone(),
@@ -96,6 +104,7 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
         task,
         layout: t.layout,
         rules: t.rules,
+        goal,
     })
 }
 
@@ -123,7 +132,7 @@ impl PddlTask {
                 let action = &self.task.actions[info.proto.action];
                 let mut args = Vec::new();
                 for &v in &info.proto.param_vars {
-                    let var = &info.proto.vars[v];
+                    let var = &info.proto.cond.vars[v];
                     match var.constant {
                         Some(c) => args.push(self.task.objects[c].name.clone()),
                         None => args.push(st.bindings.get(&info.gens[v])?.to_string()),
@@ -136,55 +145,45 @@ impl PddlTask {
 
     /// Reads an IPC plan file of this task (as Fast Downward writes it, or pyperplan) into
     /// catplan plan steps, finding for each ground action the one of its rules that applies
-    /// in the state reached so far. The steps can be checked with [`catplan_plan::validate()`].
+    /// in the state reached so far, with objects for its `exists` variables (an IPC line
+    /// names only the parameters). The steps can be checked with [`catplan_plan::validate()`].
     ///
     /// # Errors
     /// A syntax error of the plan file, or a step (at its place) whose action is unknown,
     /// whose arguments do not fit, or that does not apply.
     pub fn steps_from_ipc(&self, plan_src: &str) -> Result<Vec<PlanStep>, PddlError> {
         let plan = catplan_pddl::parse_plan(plan_src).map_err(|e| PddlError::syntax(PddlFile::Plan, e))?;
+        let compiled: Vec<catplan_core::CompiledRule<'_>> = self.problem.rules.iter().map(|r| r.compile()).collect();
         let mut replay = catplan_plan::Replayer::new(&self.problem);
         let mut out = Vec::new();
-        let object = |n: &catplan_pddl::Name| -> Option<usize> {
-            self.task.objects.iter().position(|o| o.name.to_lowercase() == n.as_str())
-        };
         for (i, st) in plan.steps.iter().enumerate() {
             let bad = |msg: String| PddlError::at(PddlErrorKind::InvalidPlan, PddlFile::Plan, plan_src, st.span, msg);
             let mut why = format!("no action `{}` with {} arguments", st.action, st.args.len());
             let mut done = None;
-            for info in self.rules.iter().filter(|r| {
+            for (ri, info) in self.rules.iter().enumerate().filter(|(_, r)| {
                 let a = &self.task.actions[r.proto.action];
-                a.name.to_lowercase() == st.action.as_str() && a.params.len() == st.args.len()
+                a.name.to_lowercase() == st.action.as_str() && a.arity == st.args.len()
             }) {
-                let p = &info.proto;
-                let mut chosen: Vec<Option<usize>> = vec![None; p.vars.len()];
-                let mut fits = true;
-                for (k, arg) in st.args.iter().enumerate() {
-                    let Some(o) = object(arg) else {
-                        return Err(bad(format!("step {}: no object `{arg}`", i + 1)));
-                    };
-                    let v = p.param_vars[k];
-                    fits &= p.vars[v].constant.is_none_or(|c| c == o) && chosen[v].is_none_or(|c| c == o);
-                    chosen[v] = Some(o);
-                }
-                if !fits {
+                let Some(wanted) =
+                    self.bindings_of(info, st).map_err(|o| bad(format!("step {}: no object `{o}`", i + 1)))?
+                else {
                     continue;
-                }
-                let bindings = p
-                    .vars
-                    .iter()
-                    .enumerate()
-                    .filter(|(_, var)| var.constant.is_none())
-                    .filter_map(|(v, _)| chosen[v].map(|o| (info.gens[v].clone(), self.task.objects[o].name.clone())))
-                    .collect();
-                let step =
-                    PlanStep { rule: info.name.clone(), bindings: catplan_plan::Bindings(bindings), shown: Vec::new() };
-                match replay.apply_step(&step) {
-                    Ok(full) => {
-                        done = Some(full);
-                        break;
-                    }
-                    Err(e) => why = e.to_string(),
+                };
+                let step = PlanStep { rule: info.name.clone(), bindings: wanted, shown: Vec::new() };
+                match find_match(&compiled[ri], &replay, ri, &step) {
+                    Some(m) => match replay.apply(ri, &m) {
+                        Ok(full) => {
+                            done = Some(full);
+                            break;
+                        }
+                        Err(e) => why = e.to_string(),
+                    },
+                    // Why not, as the replay says it (it checks negative conditions injectively,
+                    // so it may see no reason).
+                    None => match replay.clone().apply_step(&step) {
+                        Err(e) => why = e.to_string(),
+                        Ok(_) => why = format!("a negative condition of `{}` holds", info.name),
+                    },
                 }
             }
             match done {
@@ -193,6 +192,40 @@ impl PddlTask {
             }
         }
         Ok(out)
+    }
+
+    /// The bindings an IPC step gives the parameters of a rule (constants are matched through
+    /// their markers); `Ok(None)` if its arguments do not fit the rule, `Err` naming an
+    /// argument that is no object.
+    fn bindings_of(
+        &self,
+        info: &RuleInfo,
+        st: &catplan_pddl::PlanStep,
+    ) -> Result<Option<catplan_plan::Bindings>, String> {
+        let p = &info.proto;
+        let mut chosen: Vec<Option<usize>> = vec![None; p.cond.vars.len()];
+        for (k, arg) in st.args.iter().enumerate() {
+            let o = self
+                .task
+                .objects
+                .iter()
+                .position(|o| o.name.to_lowercase() == arg.as_str())
+                .ok_or_else(|| arg.to_string())?;
+            let v = p.param_vars[k];
+            if p.cond.vars[v].constant.is_some_and(|c| c != o) || chosen[v].is_some_and(|c| c != o) {
+                return Ok(None);
+            }
+            chosen[v] = Some(o);
+        }
+        let bindings = p
+            .cond
+            .vars
+            .iter()
+            .enumerate()
+            .filter(|(_, var)| var.constant.is_none())
+            .filter_map(|(v, _)| chosen[v].map(|o| (info.gens[v].clone(), self.task.objects[o].name.clone())))
+            .collect();
+        Ok(Some(catplan_plan::Bindings(bindings)))
     }
 
     /// The plan as an IPC plan file: one ground action a line, `(pick-up a)`, then
@@ -220,9 +253,31 @@ impl PddlTask {
     }
 }
 
+/// A valid match of a rule in the replay's state that binds the step's generators as it says
+/// (the rule's own matcher, which checks negative conditions for every binding of their
+/// variables).
+fn find_match(
+    rule: &catplan_core::CompiledRule<'_>,
+    replay: &catplan_plan::Replayer<'_>,
+    index: usize,
+    step: &PlanStep,
+) -> Option<catplan_core::Match> {
+    let mut found = None;
+    let _ = rule.for_each_match(replay.state(), &mut |m| {
+        let full = replay.step_for(index, m);
+        if step.bindings.0.iter().all(|(g, o)| full.bindings.get(g) == Some(o.as_str())) {
+            found = Some(m.clone());
+            std::ops::ControlFlow::Break(())
+        } else {
+            std::ops::ControlFlow::Continue(())
+        }
+    });
+    found
+}
+
 /// Writes the task as a `.cat` file (schema, initial instance, rules, problem) that
-/// `catplan_lang` reads back to the same problem, for `catplan import`. PDDL.md lists the few
-/// things the language cannot say exactly (they change no plan cost; the file notes them).
+/// `catplan_lang` reads back to the same problem, for `catplan import`. PDDL.md lists the
+/// things the language cannot say exactly (the file notes them where they arise).
 pub fn to_cat(task: &PddlTask) -> String {
     cat::write(task)
 }

@@ -35,6 +35,8 @@ const PDDL_KEYWORDS: &[&str] = &[
     "end",
     "all",
     "total-cost",
+    // Not PDDL's, but VAL's parser refuses it as a type or predicate name.
+    "name",
 ];
 
 /// Returns `name` as a `.cat` identifier: letters, digits and `_`, not starting with a digit

@@ -2,9 +2,10 @@
 //! objects with is-a morphisms to their parents, each predicate a unique relation object with
 //! one leg per argument), the initial C-set, the DPO rules and the goal.
 
+use super::lower::{minimal_types, GoalProto, Nac, Var};
 use super::names::{capitalised, cat_ident, Names};
 use super::normalize::{NAtom, NTask};
-use super::variants::{minimal_types, Proto};
+use super::variants::Proto;
 use catplan_core::{CSet, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, UNDEF};
 use catplan_plan::{Forbid, Goal, Pin, Problem};
 use std::sync::Arc;
@@ -82,8 +83,31 @@ pub(crate) struct Translated {
     pub(crate) rules: Vec<RuleInfo>,
 }
 
-/// Builds the schema, the initial state, the rules and the goal.
-pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool) -> Translated {
+/// Marks the predicates of a pattern's atoms, the types of its free variables and the
+/// types its injective tables need as used.
+fn mark_used(pred_used: &mut [bool], type_used: &mut [bool], atoms: &[NAtom<usize>], vars: &[Var], nacs: &[Nac]) {
+    let nac_atoms = nacs.iter().flat_map(|n| &n.atoms);
+    for a in atoms.iter().chain(nac_atoms) {
+        pred_used[a.pred] = true;
+    }
+    let own = nacs.iter().flat_map(|n| &n.own);
+    for v in vars.iter().chain(own).filter(|v| v.constant.is_none()) {
+        for &t in &v.types {
+            type_used[t] = true;
+        }
+    }
+    for &t in nacs.iter().flat_map(|n| &n.injective) {
+        type_used[t] = true;
+    }
+}
+
+/// Builds the schema, the initial state, the rules and the goal (`None`: it never holds).
+pub(crate) fn translate(
+    task: &NTask,
+    protos: Vec<Proto>,
+    goal: Option<&GoalProto>,
+    identify_objects: bool,
+) -> Translated {
     let n_types = task.types.len();
     let n_preds = task.preds.len();
     // What is used: predicates of rules and the goal, types of variables and legs.
@@ -91,10 +115,9 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
     let mut type_used = vec![false; n_types];
     let mut marked = vec![false; task.objects.len()];
     for p in &protos {
-        for a in p.pre.iter().chain(&p.add).chain(&p.neg) {
-            pred_used[a.pred] = true;
-        }
-        for v in &p.vars {
+        let atoms: Vec<NAtom<usize>> = p.cond.pre.iter().chain(&p.add).cloned().collect();
+        mark_used(&mut pred_used, &mut type_used, &atoms, &p.cond.vars, &p.nacs);
+        for v in &p.cond.vars {
             for &t in &v.types {
                 type_used[t] = true;
             }
@@ -103,8 +126,8 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
             }
         }
     }
-    for a in task.goal_pos.iter().chain(&task.goal_neg) {
-        pred_used[a.pred] = true;
+    if let Some(g) = goal {
+        mark_used(&mut pred_used, &mut type_used, &g.cond.pre, &g.cond.vars, &g.forbids);
     }
     let leg_type: Vec<Vec<usize>> =
         task.preds.iter().map(|p| p.args.iter().map(|alts| common_ancestor(task, alts)).collect()).collect();
@@ -118,8 +141,8 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
     // An inequality needs a table both variables have an element in.
     let mut kept = type_used.clone();
     for p in &protos {
-        for &(a, b) in &p.neq {
-            if common_kept(task, &kept, &p.vars[a].types, &p.vars[b].types).is_none() {
+        for &(a, b) in &p.cond.neq {
+            if common_kept(task, &kept, &p.cond.vars[a].types, &p.cond.vars[b].types).is_none() {
                 kept[0] = true;
             }
         }
@@ -249,14 +272,14 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
         for o in schema.obs() {
             gen_names.reserve(schema.ob_name(o));
         }
-        let gens: Vec<String> = proto.vars.iter().map(|v| gen_names.fresh(&cat_ident(&v.name))).collect();
+        let gens: Vec<String> = proto.cond.vars.iter().map(|v| gen_names.fresh(&cat_ident(&v.name))).collect();
         rules.push(build_rule(task, &layout, &schema, &proto, &name, &gens));
         infos.push(RuleInfo { proto, name, gens });
     }
 
     // The goal: its objects (pinned to their labels) and atoms; each negative atom a
     // forbidden extension.
-    let goal = build_goal(task, &layout, &schema);
+    let goal = build_goal(task, &layout, &schema, goal);
     let mut problem = Problem::new(schema, init, rules, goal).expect("the translation builds a valid problem");
     if identify_objects {
         // States are sets of facts about named objects, as in PDDL (PDDL.md, "Identity of states").
@@ -264,7 +287,7 @@ pub(crate) fn translate(task: &NTask, protos: Vec<Proto>, identify_objects: bool
     }
     for (i, info) in infos.iter().enumerate() {
         let mut order: Vec<String> = Vec::new();
-        for v in info.proto.param_vars.iter().copied().chain(0..info.proto.vars.len()) {
+        for v in info.proto.param_vars.iter().copied().chain(0..info.proto.cond.vars.len()) {
             if !order.contains(&info.gens[v]) {
                 order.push(info.gens[v].clone());
             }
@@ -322,6 +345,94 @@ fn add_object(task: &NTask, layout: &Layout, x: &mut CSet, types: &[usize], labe
     e
 }
 
+/// Adds the elements of an own term that is the same object as a term whose elements are
+/// `base`: those elements, and a new one (joined to them by the is-a morphisms) for each kept
+/// type it has that they lack.
+fn add_object_over(
+    task: &NTask,
+    layout: &Layout,
+    x: &mut CSet,
+    types: &[usize],
+    base: &[Part],
+    label: Option<&str>,
+) -> Vec<Part> {
+    let has = task.closure(types);
+    let mut e = base.to_vec();
+    let mut new = Vec::new();
+    for &t in &layout.kept_order {
+        if has[t] && e[t] == UNDEF {
+            let ob = layout.type_ob[t].expect("kept");
+            e[t] = x.add_part(ob);
+            if let Some(l) = label {
+                x.set_label(ob, e[t], Some(Arc::from(l)));
+            }
+            new.push(t);
+        }
+    }
+    for &t in &new {
+        for &(q, h) in &layout.isa[t] {
+            x.set_subpart(e[t], h, e[q]);
+        }
+    }
+    e
+}
+
+/// `base` (a pattern whose variables have the elements `elems`) extended by the own terms and
+/// atoms of `nac`; each own term that is a constant is labelled with its object's name and,
+/// with `pins`, pinned there.
+fn extend(
+    task: &NTask,
+    layout: &Layout,
+    base: &CSet,
+    elems: &[Vec<Part>],
+    nac: &Nac,
+    unit: Part,
+    mut pins: Option<&mut Vec<Pin>>,
+) -> CSet {
+    let mut x = base.clone();
+    let mut all = elems.to_vec();
+    for (k, own) in nac.own.iter().enumerate() {
+        let label = own.constant.map(|o| task.objects[o].name.as_str());
+        let types = term_types(layout, own, elems.len() + k, &nac.atoms);
+        let e = match nac.same[k] {
+            None => add_object(task, layout, &mut x, &types, label),
+            Some(t) => add_object_over(task, layout, &mut x, &types, &all[t], label),
+        };
+        if let (Some(pins), Some(l)) = (pins.as_deref_mut(), label) {
+            pins.extend(pin_all(layout, &e, l));
+        }
+        all.push(e);
+    }
+    for a in &nac.atoms {
+        add_fact(layout, &mut x, a, &all, unit);
+    }
+    x
+}
+
+/// The types a goal term needs elements for: a constant only those its atoms' legs point at
+/// (it is pinned), a variable all of its own.
+fn term_types(layout: &Layout, var: &Var, x: usize, atoms: &[NAtom<usize>]) -> Vec<usize> {
+    let legs: Vec<usize> = atoms
+        .iter()
+        .flat_map(|a| a.args.iter().enumerate().filter(|&(_, &y)| y == x).map(|(k, _)| layout.leg_type[a.pred][k]))
+        .collect();
+    if var.constant.is_some() && !legs.is_empty() {
+        legs
+    } else {
+        var.types.clone()
+    }
+}
+
+/// Pins for every element of an object.
+fn pin_all(layout: &Layout, e: &[Part], label: &str) -> Vec<Pin> {
+    layout
+        .kept_order
+        .iter()
+        .filter(|&&t| e[t] != UNDEF)
+        .map(|&t| Pin { ob: layout.type_ob[t].expect("kept"), part: e[t], label: label.to_string() })
+        .collect()
+}
+
 /// Adds a fact `a` over variables whose elements are `elems` (`unit` is the unit element,
 /// for a nullary predicate).
 fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>], unit: Part) {
@@ -344,16 +455,18 @@ fn prefix_map(small: &CSet) -> Morphism {
 }
 
 /// One rule: `I` = variables, markers, kept then deleted facts; `K` = `I` without the
-/// deleted facts; `O` = `K` plus the added facts; one negative condition per negative atom.
+/// deleted facts; `O` = `K` plus the added facts; one negative application condition per
+/// pattern of its negative conditions.
 fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, name: &str, gens: &[String]) -> Rule {
     let mut k = CSet::new(schema.clone());
-    let nullary = p.pre.iter().chain(&p.add).chain(&p.neg).any(|a| a.args.is_empty());
+    let nac_atoms = p.nacs.iter().flat_map(|n| &n.atoms);
+    let nullary = p.cond.pre.iter().chain(&p.add).chain(nac_atoms).any(|a| a.args.is_empty());
     let unit = match (nullary, layout.unit) {
         (true, Some(u)) => k.add_part(u),
         _ => UNDEF,
     };
     let mut elems: Vec<Vec<Part>> = Vec::new();
-    for (v, var) in p.vars.iter().enumerate() {
+    for (v, var) in p.cond.vars.iter().enumerate() {
         let e = add_object(task, layout, &mut k, &var.types, None);
         let t = layout.main_type(task, &var.types).expect("variable types are kept");
         let ob = layout.type_ob[t].expect("kept");
@@ -365,7 +478,7 @@ fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, na
         }
         elems.push(e);
     }
-    let kept: Vec<&NAtom<usize>> = p.pre.iter().filter(|a| !p.del.contains(a)).collect();
+    let kept: Vec<&NAtom<usize>> = p.cond.pre.iter().filter(|a| !p.del.contains(a)).collect();
     for a in &kept {
         add_fact(layout, &mut k, a, &elems, unit);
     }
@@ -381,102 +494,90 @@ fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, na
     let r = prefix_map(&k);
     let mut rule = Rule::new(name, lhs.clone(), k, rhs, l, r).expect("the translation builds natural, monic spans");
     rule.cost = p.cost;
-    // Objects may coincide; facts may too, where the identification condition allows.
+    set_injectivity(task, layout, p, &elems, &lhs, &mut rule);
+    for nac in &p.nacs {
+        let n = extend(task, layout, &lhs, &elems, nac, unit, None);
+        let monic = match nac.injective.as_slice() {
+            [] => ObSet::None,
+            ts => ObSet::Some(ts.iter().map(|&t| layout.type_ob[t].expect("injective tables are kept")).collect()),
+        };
+        rule.add_nac_with_monic(n, prefix_map(&lhs), monic).expect("the inclusion is natural");
+    }
+    rule
+}
+
+/// Objects may coincide; facts may too, where the identification condition allows; each
+/// inequality makes the match injective on the table its two variables share, except for
+/// every other pair of that table's elements.
+fn set_injectivity(task: &NTask, layout: &Layout, p: &Proto, elems: &[Vec<Part>], lhs: &CSet, rule: &mut Rule) {
     rule.monic = ObSet::None;
     let mut monic: Vec<ObId> = Vec::new();
     let mut forbidden: Vec<(ObId, Part, Part)> = Vec::new();
-    for &(a, b) in &p.neq {
-        let kept_types: Vec<bool> = layout.type_ob.iter().map(Option::is_some).collect();
-        let t = common_kept(task, &kept_types, &p.vars[a].types, &p.vars[b].types).expect("a common table is kept");
+    let kept_types: Vec<bool> = layout.type_ob.iter().map(Option::is_some).collect();
+    for &(a, b) in &p.cond.neq {
+        let (va, vb) = (&p.cond.vars[a], &p.cond.vars[b]);
+        let t = common_kept(task, &kept_types, &va.types, &vb.types).expect("a common table is kept");
         let ob = layout.type_ob[t].expect("kept");
         if !monic.contains(&ob) {
             monic.push(ob);
         }
         forbidden.push((ob, elems[a][t], elems[b][t]));
     }
-    if !monic.is_empty() {
-        for &ob in &monic {
-            let n = lhs.n_parts(ob);
-            for x in 0..n {
-                for y in x + 1..n {
-                    if !forbidden.iter().any(|&(o, a, b)| o == ob && ((a, b) == (x, y) || (a, b) == (y, x))) {
-                        rule.shared.push((ob, x, y));
-                    }
+    if monic.is_empty() {
+        return;
+    }
+    for &ob in &monic {
+        let n = lhs.n_parts(ob);
+        for x in 0..n {
+            for y in x + 1..n {
+                if !forbidden.iter().any(|&(o, a, b)| o == ob && ((a, b) == (x, y) || (a, b) == (y, x))) {
+                    rule.shared.push((ob, x, y));
                 }
             }
         }
-        rule.monic = ObSet::Some(monic);
     }
-    for a in &p.neg {
-        let mut n = lhs.clone();
-        add_fact(layout, &mut n, a, &elems, unit);
-        let map = prefix_map(&lhs);
-        rule.add_nac_with_monic(n, map, ObSet::None).expect("the inclusion is natural");
-    }
-    rule
+    rule.monic = ObSet::Some(monic);
 }
 
 /// The goal pattern: each goal object's elements (those its atoms' legs need), pinned to its
-/// name, and the positive atoms; each negative atom a forbidden extension.
-fn build_goal(task: &NTask, layout: &Layout, schema: &Arc<Schema>) -> Goal {
-    let mut need_types: Vec<Vec<usize>> = vec![Vec::new(); task.objects.len()];
-    for a in task.goal_pos.iter().chain(&task.goal_neg) {
-        for (k, &o) in a.args.iter().enumerate() {
-            need_types[o].push(layout.leg_type[a.pred][k]);
-        }
-    }
-    let need = |o: usize, x: &mut CSet, pins: &mut Vec<Pin>, elems: &mut Vec<Option<Vec<Part>>>| {
-        if elems[o].is_none() {
-            let name = &task.objects[o].name;
-            let e = add_object(task, layout, x, &minimal_types(task, &need_types[o]), Some(name));
-            for &t in &layout.kept_order {
-                if e[t] != UNDEF {
-                    pins.push(Pin { ob: layout.type_ob[t].expect("kept"), part: e[t], label: name.clone() });
-                }
-            }
-            elems[o] = Some(e);
-        }
+/// name, each `exists` variable's elements, and the positive atoms; each pattern of a
+/// negative condition a forbidden extension. `None`: a goal that never holds.
+fn build_goal(task: &NTask, layout: &Layout, schema: &Arc<Schema>, goal: Option<&GoalProto>) -> Goal {
+    let Some(gp) = goal else {
+        // Every match of the (empty) goal extends to itself: the goal never holds.
+        let g = CSet::new(schema.clone());
+        let forbid = vec![Forbid { map: prefix_map(&g), pattern: g.clone(), pins: Vec::new() }];
+        return Goal { pattern: g, pins: Vec::new(), forbid };
     };
+    let c = &gp.cond;
     let mut g = CSet::new(schema.clone());
-    let nullary = task.goal_pos.iter().chain(&task.goal_neg).any(|a| a.args.is_empty());
+    let forbid_atoms = gp.forbids.iter().flat_map(|n| &n.atoms);
+    let nullary = c.pre.iter().chain(forbid_atoms).any(|a| a.args.is_empty());
     let unit = match (nullary, layout.unit) {
         (true, Some(u)) => g.add_part(u),
         _ => UNDEF,
     };
-    let fact = |x: &mut CSet, a: &NAtom<usize>, elems: &[Option<Vec<Part>>]| {
-        let f = x.add_part(layout.pred_ob[a.pred].expect("used predicate"));
-        for (k, &o) in a.args.iter().enumerate() {
-            let e = elems[o].as_ref().expect("goal objects are added first");
-            x.set_subpart(f, layout.legs[a.pred][k], e[layout.leg_type[a.pred][k]]);
-        }
-        if a.args.is_empty() {
-            x.set_subpart(f, layout.legs[a.pred][0], unit);
-        }
-    };
     let mut pins = Vec::new();
-    let mut elems: Vec<Option<Vec<Part>>> = vec![None; task.objects.len()];
-    for a in &task.goal_pos {
-        for &o in &a.args {
-            need(o, &mut g, &mut pins, &mut elems);
+    let mut elems = Vec::new();
+    for (v, var) in c.vars.iter().enumerate() {
+        let label = var.constant.map(|o| task.objects[o].name.as_str());
+        let e = add_object(task, layout, &mut g, &term_types(layout, var, v, &c.pre), label);
+        if let Some(l) = label {
+            pins.extend(pin_all(layout, &e, l));
         }
+        elems.push(e);
     }
-    for a in &task.goal_pos {
-        fact(&mut g, a, &elems);
+    for a in &c.pre {
+        add_fact(layout, &mut g, a, &elems, unit);
     }
-    let mut forbid = Vec::new();
-    for a in &task.goal_neg {
-        let mut f = g.clone();
-        let mut fpins = pins.clone();
-        let mut felems = elems.clone();
-        for &o in &a.args {
-            need(o, &mut f, &mut fpins, &mut felems);
-        }
-        fact(&mut f, a, &felems);
-        forbid.push(Forbid { map: prefix_map(&g), pattern: f, pins: fpins });
-    }
-    if task.goal_false {
-        // Every match of the goal extends to itself: the goal never holds.
-        forbid.push(Forbid { map: prefix_map(&g), pattern: g.clone(), pins: pins.clone() });
-    }
+    let forbid = gp
+        .forbids
+        .iter()
+        .map(|nac| {
+            let mut fpins = pins.clone();
+            let pattern = extend(task, layout, &g, &elems, nac, unit, Some(&mut fpins));
+            Forbid { map: prefix_map(&g), pattern, pins: fpins }
+        })
+        .collect();
     Goal { pattern: g, pins, forbid }
 }

@@ -1,84 +1,61 @@
-//! From a STRIPS action schema to the DPO rules that together apply exactly where it applies
-//! and do exactly what it does (PDDL.md, "PDDL translation").
+//! From an action schema to the DPO rules that together apply exactly where it applies and
+//! do exactly what it does (PDDL.md, "PDDL translation").
 //!
 //! A DPO match may send two parameters to one object (the rules are not monic on objects),
 //! but it cannot delete a fact that another part of the precondition also matches (the
 //! identification condition), and it cannot delete a fact it does not match. So an action
 //! becomes several rules:
 //!
-//! - one per choice of type for each `(either ...)` parameter;
+//! - one per choice of type for each `(either ...)` variable;
 //! - one per subset of the deleted atoms that are not preconditions, present (matched and
 //!   deleted) or absent (a negative condition, nothing to delete);
-//! - one per way of identifying parameters that makes two precondition atoms, one of them
-//!   deleted, the same atom (the rule with the parameters merged deletes it once).
+//! - one per way of identifying variables that makes two precondition atoms, one of them
+//!   deleted, the same atom (the rule with the variables merged deletes it once);
+//! - where a negative condition has inequalities, one per way its variables that may be one
+//!   object are one object or different (its patterns are then injective where they say so).
 //!
-//! Every ground action of the PDDL task is then a match of exactly one rule. Positive
-//! equalities merge parameters; `(not (= ?x ?y))` becomes an injectivity constraint.
+//! Every ground action of the PDDL task, with objects for its `exists` variables, is then a
+//! match of exactly one rule. Positive equalities merge variables; `(not (= ?x ?y))` becomes
+//! an injectivity constraint.
 
 use super::error::{PddlError, PddlErrorKind, PddlFile};
-use super::normalize::{NAtom, NTask, NTerm};
+use super::lower::{clean_cond, could_coincide, dedupe, merge_cond, rule_nacs, Compat, Cond, Lowering, Nac, Neg};
+use super::normalize::{NAtom, NTask};
 use std::collections::HashSet;
 
 /// At most this many rules per action.
 pub(crate) const MAX_VARIANTS: usize = 256;
-
-/// A variable of a rule: what a parameter (or several equal ones, or a constant) stands for.
-#[derive(Clone, Debug, PartialEq, Eq)]
-pub(crate) struct Var {
-    /// The generator name stem (the first parameter's name, or the constant's).
-    pub(crate) name: String,
-    /// The types the object must have (all of them; no one an ancestor of another).
-    pub(crate) types: Vec<usize>,
-    /// The object it must be, for a constant.
-    pub(crate) constant: Option<usize>,
-}
 
 /// One rule of an action, over its variables.
 #[derive(Clone, Debug)]
 pub(crate) struct Proto {
     /// The action (index into [`NTask::actions`]).
     pub(crate) action: usize,
-    pub(crate) vars: Vec<Var>,
-    /// Per PDDL parameter, its variable.
+    /// The precondition: its atoms are kept unless also in `del`.
+    pub(crate) cond: Cond,
+    /// Per PDDL parameter, its variable (the other variables are `exists` variables and
+    /// constants).
     pub(crate) param_vars: Vec<usize>,
-    /// Precondition atoms (kept unless also in `del`).
-    pub(crate) pre: Vec<NAtom<usize>>,
-    /// Deleted atoms, all among `pre`.
+    /// Deleted atoms, all among the precondition's.
     pub(crate) del: Vec<NAtom<usize>>,
     /// Added atoms, none among the kept preconditions.
     pub(crate) add: Vec<NAtom<usize>>,
-    /// Atoms that must be absent.
-    pub(crate) neg: Vec<NAtom<usize>>,
-    /// Variables that must stand for different objects.
-    pub(crate) neq: Vec<(usize, usize)>,
     pub(crate) cost: f64,
+    /// The negative application conditions that say `cond.neg` (filled last).
+    pub(crate) nacs: Vec<Nac>,
 }
 
 /// Every rule of every action, statically impossible ones left out.
-pub(crate) fn all_protos(task: &NTask, dsrc: &str) -> Result<Vec<Proto>, PddlError> {
-    let compat = Compat::new(task);
+pub(crate) fn all_protos(task: &NTask, compat: &Compat, dsrc: &str) -> Result<Vec<Proto>, PddlError> {
     let mut out = Vec::new();
     for (ai, _) in task.actions.iter().enumerate() {
-        out.extend(action_protos(task, &compat, ai, dsrc)?);
+        let mut protos = action_protos(task, compat, ai, dsrc)?;
+        for p in &mut protos {
+            p.nacs = rule_nacs(task, compat, &p.cond, MAX_VARIANTS).ok_or_else(|| too_large(task, ai, dsrc))?;
+        }
+        out.extend(protos);
     }
     Ok(prune_static(task, out))
-}
-
-/// Which sets of types some object has all of.
-struct Compat {
-    closures: Vec<Vec<bool>>,
-}
-
-impl Compat {
-    fn new(task: &NTask) -> Compat {
-        let mut seen = HashSet::new();
-        let closures = task.objects.iter().map(|o| task.closure(&o.types)).filter(|c| seen.insert(c.clone())).collect();
-        Compat { closures }
-    }
-    /// Whether some object has every type in `types`.
-    fn possible(&self, types: &[usize]) -> bool {
-        self.closures.iter().any(|c| types.iter().all(|&t| c[t]))
-    }
 }
 
 fn too_large(task: &NTask, ai: usize, dsrc: &str) -> PddlError {
@@ -88,85 +65,55 @@ fn too_large(task: &NTask, ai: usize, dsrc: &str) -> PddlError {
         PddlFile::Domain,
         dsrc,
         a.span,
-        format!("action `{}` needs more than {MAX_VARIANTS} rules (either-typed parameters, deletes of atoms that are not preconditions, or deleted preconditions that may coincide)", a.name),
+        format!("action `{}` needs more than {MAX_VARIANTS} rules (either-typed variables, deletes of atoms that are not preconditions, deleted preconditions that may coincide, or negative conditions with inequalities)", a.name),
     )
 }
 
-/// The rules of one action.
-fn action_protos(task: &NTask, compat: &Compat, ai: usize, dsrc: &str) -> Result<Vec<Proto>, PddlError> {
-    let a = &task.actions[ai];
-    // One choice of type per `either` parameter.
+/// One choice of type per `either` variable of action `ai`.
+fn type_choices(task: &NTask, ai: usize, dsrc: &str) -> Result<Vec<Vec<usize>>, PddlError> {
     let mut choices: Vec<Vec<usize>> = vec![Vec::new()];
-    for p in &a.params {
-        let mut next = Vec::new();
-        for c in &choices {
-            for &t in &p.types {
-                let mut c = c.clone();
-                c.push(t);
-                next.push(c);
-            }
-        }
-        choices = next;
+    for p in &task.actions[ai].cond.vars {
+        choices = choices
+            .iter()
+            .flat_map(|c| {
+                p.types.iter().map(move |&t| {
+                    let mut c = c.clone();
+                    c.push(t);
+                    c
+                })
+            })
+            .collect();
         if choices.len() > MAX_VARIANTS {
             return Err(too_large(task, ai, dsrc));
         }
     }
+    Ok(choices)
+}
+
+/// The rule of action `ai` with the given type choice, before the variants of its deletes.
+fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Proto, Vec<(usize, usize)>) {
+    let a = &task.actions[ai];
+    let mut low = Lowering::new(task, &a.cond.vars, choice);
+    let pre = low.atoms(&a.cond.pre);
+    let del = low.atoms(&a.del);
+    let add = low.atoms(&a.add);
+    let eq = low.pairs(&a.cond.eq);
+    let neq = low.pairs(&a.cond.neq);
+    let neg = low.negs(&a.cond.neg, false);
+    let cond = Cond { vars: low.vars, pre, neg, neq };
+    let p = Proto { action: ai, cond, param_vars: (0..a.arity).collect(), del, add, cost: a.cost, nacs: Vec::new() };
+    (p, eq)
+}
+
+/// The rules of one action.
+fn action_protos(task: &NTask, compat: &Compat, ai: usize, dsrc: &str) -> Result<Vec<Proto>, PddlError> {
     let mut out = Vec::new();
-    for choice in choices {
-        // Variables: the parameters, then each constant named.
-        let mut vars: Vec<Var> = a
-            .params
-            .iter()
-            .zip(&choice)
-            .map(|(p, &t)| Var { name: p.name.clone(), types: vec![t], constant: None })
-            .collect();
-        let mut var_of_obj: Vec<(usize, usize)> = Vec::new();
-        let mut var_of = |t: NTerm, vars: &mut Vec<Var>| -> usize {
-            match t {
-                NTerm::Param(i) => i,
-                NTerm::Obj(o) => match var_of_obj.iter().find(|(ob, _)| *ob == o) {
-                    Some(&(_, v)) => v,
-                    None => {
-                        vars.push(Var {
-                            name: task.objects[o].name.clone(),
-                            types: task.objects[o].types.clone(),
-                            constant: Some(o),
-                        });
-                        var_of_obj.push((o, vars.len() - 1));
-                        vars.len() - 1
-                    }
-                },
-            }
-        };
-        let mut atoms = |list: &[NAtom<NTerm>], vars: &mut Vec<Var>| -> Vec<NAtom<usize>> {
-            list.iter()
-                .map(|at| NAtom { pred: at.pred, args: at.args.iter().map(|&t| var_of(t, vars)).collect() })
-                .collect()
-        };
-        let pre = atoms(&a.pre, &mut vars);
-        let del = atoms(&a.del, &mut vars);
-        let add = atoms(&a.add, &mut vars);
-        let neg = atoms(&a.neg, &mut vars);
-        let mut pairs = |list: &[(NTerm, NTerm)], vars: &mut Vec<Var>| -> Vec<(usize, usize)> {
-            list.iter().map(|&(l, r)| (var_of(l, vars), var_of(r, vars))).collect()
-        };
-        let eq = pairs(&a.eq, &mut vars);
-        let neq = pairs(&a.neq, &mut vars);
-        let base = Proto {
-            action: ai,
-            param_vars: (0..a.params.len()).collect(),
-            vars,
-            pre,
-            del,
-            add,
-            neg,
-            neq,
-            cost: a.cost,
-        };
+    for choice in type_choices(task, ai, dsrc)? {
+        let (base, eq) = base_proto(task, ai, &choice);
         // Positive equalities merge variables.
         let Some(base) = merge(task, compat, &base, &eq) else { continue };
         // Deletes of atoms that are not preconditions: present (deleted) or absent.
-        let extra: Vec<NAtom<usize>> = base.del.iter().filter(|d| !base.pre.contains(d)).cloned().collect();
+        let extra: Vec<NAtom<usize>> = base.del.iter().filter(|d| !base.cond.pre.contains(d)).cloned().collect();
         if extra.len() > 8 {
             return Err(too_large(task, ai, dsrc));
         }
@@ -174,14 +121,18 @@ fn action_protos(task: &NTask, compat: &Compat, ai: usize, dsrc: &str) -> Result
             let mut p = base.clone();
             for (k, d) in extra.iter().enumerate() {
                 if mask & (1 << k) != 0 {
-                    p.pre.push(d.clone());
+                    p.cond.pre.push(d.clone());
                 } else {
                     p.del.retain(|x| x != d);
-                    p.neg.push(d.clone());
+                    p.cond.neg.push(Neg::atom(d.clone()));
                 }
             }
             let Some(p) = clean(task, compat, p) else { continue };
-            collapse(task, compat, p, &mut out);
+            let mut separated = Vec::new();
+            separate(task, compat, p, &mut separated);
+            for q in separated {
+                collapse(task, compat, q, &mut out);
+            }
             if out.len() > MAX_VARIANTS {
                 return Err(too_large(task, ai, dsrc));
             }
@@ -190,18 +141,46 @@ fn action_protos(task: &NTask, compat: &Compat, ai: usize, dsrc: &str) -> Result
     Ok(out)
 }
 
+/// Adds to `out` the rules made from `p`, if a negative condition of it has inequalities, by
+/// deciding for every two of its variables that may be one object whether they are (merged)
+/// or not (an inequality): its negative application conditions may then be injective.
+fn separate(task: &NTask, compat: &Compat, p: Proto, out: &mut Vec<Proto>) {
+    if out.len() > MAX_VARIANTS {
+        return;
+    }
+    let c = &p.cond;
+    let n = c.vars.len();
+    let open = c.neg.iter().any(|g| !g.neq.is_empty()).then(|| {
+        (0..n)
+            .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
+            .find(|&(i, j)| !c.neq.contains(&(i, j)) && could_coincide(task, compat, &c.vars[i], &c.vars[j]))
+    });
+    let Some((i, j)) = open.flatten() else {
+        out.push(p);
+        return;
+    };
+    if let Some(q) = merge(task, compat, &p, &[(i, j)]) {
+        separate(task, compat, q, out);
+    }
+    let mut q = p;
+    q.cond.neq.push((i, j));
+    if let Some(q) = clean(task, compat, q) {
+        separate(task, compat, q, out);
+    }
+}
+
 /// Adds `p` and every rule made from it by merging the variables of two precondition atoms,
 /// one of them deleted, that could be the same atom.
 fn collapse(task: &NTask, compat: &Compat, p: Proto, out: &mut Vec<Proto>) {
-    let n = p.vars.len();
+    let n = p.cond.vars.len();
     let mut seen: HashSet<Vec<usize>> = HashSet::new();
     // Work items: the rule, and the class of each original variable in it.
     let mut queue: Vec<(Proto, Vec<usize>)> = vec![(p, (0..n).collect())];
     seen.insert((0..n).collect());
     while let Some((q, classes)) = queue.pop() {
-        for i in 0..q.pre.len() {
-            for j in i + 1..q.pre.len() {
-                let (a, b) = (&q.pre[i], &q.pre[j]);
+        for i in 0..q.cond.pre.len() {
+            for j in i + 1..q.cond.pre.len() {
+                let (a, b) = (&q.cond.pre[i], &q.cond.pre[j]);
                 if a.pred != b.pred || !(q.del.contains(a) || q.del.contains(b)) {
                     continue;
                 }
@@ -244,156 +223,34 @@ fn merge(task: &NTask, compat: &Compat, p: &Proto, pairs: &[(usize, usize)]) -> 
 
 /// As [`merge`], also returning the new index of each old variable.
 fn merge_tracked(task: &NTask, compat: &Compat, p: &Proto, pairs: &[(usize, usize)]) -> Option<(Proto, Vec<usize>)> {
-    let n = p.vars.len();
-    let mut parent: Vec<usize> = (0..n).collect();
-    fn find(parent: &mut [usize], x: usize) -> usize {
-        let mut r = x;
-        while parent[r] != r {
-            r = parent[r];
-        }
-        let mut y = x;
-        while parent[y] != r {
-            let next = parent[y];
-            parent[y] = r;
-            y = next;
-        }
-        r
-    }
-    for &(a, b) in pairs {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-        if ra != rb {
-            // The smaller index stays the representative (so a parameter names the class).
-            let (lo, hi) = (ra.min(rb), ra.max(rb));
-            parent[hi] = lo;
-        }
-    }
-    let mut map = vec![usize::MAX; n];
-    let mut vars: Vec<Var> = Vec::new();
-    for v in 0..n {
-        let r = find(&mut parent, v);
-        if map[r] == usize::MAX {
-            map[r] = vars.len();
-            vars.push(p.vars[r].clone());
-        }
-        map[v] = map[r];
-        if r != v {
-            let merged = &mut vars[map[r]];
-            let other = &p.vars[v];
-            match (merged.constant, other.constant) {
-                (Some(a), Some(b)) if a != b => return None,
-                (None, Some(b)) => {
-                    merged.constant = Some(b);
-                    merged.name = other.name.clone();
-                }
-                _ => {}
-            }
-            for &t in &other.types {
-                merged.types.push(t);
-            }
-        }
-    }
-    for v in &mut vars {
-        v.types = minimal_types(task, &v.types);
-        match v.constant {
-            Some(c) => {
-                let have = task.closure(&task.objects[c].types);
-                if !v.types.iter().all(|&t| have[t]) {
-                    return None;
-                }
-                v.types = minimal_types(task, &task.objects[c].types);
-            }
-            None => {
-                if !compat.possible(&v.types) {
-                    return None;
-                }
-            }
-        }
-    }
+    let (cond, map) = merge_cond(task, compat, &p.cond, pairs)?;
     let remap = |list: &[NAtom<usize>]| -> Vec<NAtom<usize>> {
         list.iter().map(|a| NAtom { pred: a.pred, args: a.args.iter().map(|&x| map[x]).collect() }).collect()
     };
     let q = Proto {
         action: p.action,
         param_vars: p.param_vars.iter().map(|&x| map[x]).collect(),
-        pre: remap(&p.pre),
         del: remap(&p.del),
         add: remap(&p.add),
-        neg: remap(&p.neg),
-        neq: p.neq.iter().map(|&(a, b)| (map[a], map[b])).collect(),
-        vars,
+        cond,
         cost: p.cost,
+        nacs: Vec::new(),
     };
     clean(task, compat, q).map(|q| (q, map))
 }
 
-/// The most specific of `types` (drops every type that is an ancestor of another), in order.
-pub(crate) fn minimal_types(task: &NTask, types: &[usize]) -> Vec<usize> {
-    let mut out: Vec<usize> = Vec::new();
-    for &t in types {
-        if out.contains(&t) {
-            continue;
-        }
-        if types.iter().any(|&u| u != t && task.is_subtype(u, t)) {
-            continue;
-        }
-        out.push(t);
-    }
-    out
-}
-
 /// Brings the lists to their normal form: no repeats, no atom both deleted and added (it
-/// stays), no added atom among the kept preconditions (adding it changes nothing), no
-/// inequality that always holds. `None` if the rule can never apply (an atom both required
-/// and forbidden, a variable unequal to itself).
+/// stays), no added atom among the kept preconditions (adding it changes nothing), and the
+/// precondition's normal form ([`clean_cond`]). `None` if the rule can never apply.
 fn clean(task: &NTask, compat: &Compat, mut p: Proto) -> Option<Proto> {
-    let _ = compat;
-    dedupe(&mut p.pre);
     dedupe(&mut p.del);
     dedupe(&mut p.add);
-    dedupe(&mut p.neg);
     let add = p.add.clone();
     p.del.retain(|d| !add.contains(d));
-    let kept: Vec<NAtom<usize>> = p.pre.iter().filter(|a| !p.del.contains(a)).cloned().collect();
+    let kept: Vec<NAtom<usize>> = p.cond.pre.iter().filter(|a| !p.del.contains(a)).cloned().collect();
     p.add.retain(|a| !kept.contains(a));
-    if p.neg.iter().any(|n| p.pre.contains(n)) {
-        return None;
-    }
-    let mut neq = Vec::new();
-    for &(a, b) in &p.neq {
-        if a == b {
-            return None;
-        }
-        let (va, vb) = (&p.vars[a], &p.vars[b]);
-        if va.constant.is_some() && vb.constant.is_some() {
-            continue; // two different constants
-        }
-        let mut both = va.types.clone();
-        both.extend(vb.types.iter().copied());
-        let possible = task.objects.iter().any(|o| {
-            let c = task.closure(&o.types);
-            both.iter().all(|&t| c[t])
-        });
-        if !possible {
-            continue; // no object is of both types
-        }
-        let key = (a.min(b), a.max(b));
-        if !neq.contains(&key) {
-            neq.push(key);
-        }
-    }
-    p.neq = neq;
+    p.cond = clean_cond(task, compat, p.cond)?;
     Some(p)
-}
-
-fn dedupe<T: PartialEq>(v: &mut Vec<T>) {
-    let mut i = 0;
-    while i < v.len() {
-        if v[..i].contains(&v[i]) {
-            v.remove(i);
-        } else {
-            i += 1;
-        }
-    }
 }
 
 /// Leaves out rules that can never apply: a precondition atom of a predicate that is never
@@ -415,9 +272,11 @@ fn prune_static(task: &NTask, mut protos: Vec<Proto>) -> Vec<Proto> {
         }
         let before = protos.len();
         protos.retain(|p| {
+            let c = &p.cond;
             let ground =
-                |a: &NAtom<usize>| -> Option<Vec<usize>> { a.args.iter().map(|&v| p.vars[v].constant).collect() };
-            for a in &p.pre {
+                |a: &NAtom<usize>| -> Option<Vec<usize>> { a.args.iter().map(|&v| c.vars.get(v)?.constant).collect() };
+            let holds = |a: &NAtom<usize>| ground(a).is_some_and(|g| init_of[a.pred].iter().any(|i| i.args == g));
+            for a in &c.pre {
                 if !changes[a.pred] {
                     if init_of[a.pred].is_empty() {
                         return false;
@@ -429,18 +288,13 @@ fn prune_static(task: &NTask, mut protos: Vec<Proto>) -> Vec<Proto> {
                     }
                 }
             }
-            for a in &p.neg {
-                if !changes[a.pred] {
-                    if let Some(g) = ground(a) {
-                        if init_of[a.pred].iter().any(|i| i.args == g) {
-                            return false;
-                        }
-                    }
-                }
+            let static_true = |g: &Neg| g.atoms.iter().all(|a| !changes[a.pred] && holds(a));
+            if c.neg.iter().any(|g| g.own.is_empty() && g.neq.is_empty() && static_true(g)) {
+                return false;
             }
             // Static unary preconditions: some object must satisfy all of a variable's.
-            for (v, var) in p.vars.iter().enumerate() {
-                let unary: Vec<usize> = p
+            for (v, var) in c.vars.iter().enumerate() {
+                let unary: Vec<usize> = c
                     .pre
                     .iter()
                     .filter(|a| !changes[a.pred] && a.args.len() == 1 && a.args[0] == v)

@@ -93,6 +93,23 @@ pub fn val_check(validate: &Path, domain: &Path, problem: &Path, plan: &str) -> 
 
 /// Runs Fast Downward with `--search astar(blind())`; returns the cost of its plan.
 pub fn fd_optimal_cost(fd: &Path, domain: &Path, problem: &Path) -> u64 {
+    plan_cost(&fd_optimal_plan(fd, domain, problem))
+}
+
+/// The cost an IPC plan file states on its `; cost = N` line.
+pub fn plan_cost(plan: &str) -> u64 {
+    let line = plan.lines().find(|l| l.starts_with("; cost = ")).expect("a cost line");
+    line["; cost = ".len()..].split_whitespace().next().expect("a number").parse().expect("an integer")
+}
+
+/// Runs Fast Downward with `--search astar(blind())`; returns its (optimal) plan file.
+pub fn fd_optimal_plan(fd: &Path, domain: &Path, problem: &Path) -> String {
+    fd_search(fd, domain, problem).unwrap_or_else(|| panic!("Fast Downward proves {} unsolvable", problem.display()))
+}
+
+/// Runs Fast Downward with `--search astar(blind())`; returns its (optimal) plan file, or
+/// `None` when it proves the task unsolvable.
+pub fn fd_search(fd: &Path, domain: &Path, problem: &Path) -> Option<String> {
     // A directory of its own: Fast Downward writes `output.sas` into its working directory,
     // and tests run in parallel.
     let dir = scratch("fd");
@@ -110,13 +127,15 @@ pub fn fd_optimal_cost(fd: &Path, domain: &Path, problem: &Path) -> u64 {
         .arg("astar(blind())")
         .output()
         .expect("run Fast Downward");
-    let plan = std::fs::read_to_string(&plan_path).unwrap_or_else(|_| {
+    // Exit code 11 (or 12): the search space was exhausted without a plan.
+    if matches!(out.status.code(), Some(11 | 12)) {
+        return None;
+    }
+    Some(std::fs::read_to_string(&plan_path).unwrap_or_else(|_| {
         panic!(
             "Fast Downward wrote no plan:\n{}\n{}",
             String::from_utf8_lossy(&out.stdout),
             String::from_utf8_lossy(&out.stderr)
         )
-    });
-    let line = plan.lines().find(|l| l.starts_with("; cost = ")).expect("a cost line");
-    line["; cost = ".len()..].split_whitespace().next().expect("a number").parse().expect("an integer")
+    }))
 }
