@@ -744,6 +744,12 @@ impl Problem {
     pub fn goal(&self) -> Option<&Block> {
         self.blocks(BlockKind::Goal).next()
     }
+
+    /// Returns true when the problem has a `named` clause: the labels of the initial state
+    /// identify their elements.
+    pub fn named(&self) -> bool {
+        self.clauses.iter().any(|c| matches!(c, ProblemClause::Named(_)))
+    }
 }
 
 /// One clause of a problem body.
@@ -755,6 +761,8 @@ pub enum ProblemClause {
     Rules(RulesClause),
     /// `goal { }`, `avoid { }` or `forbid { }`
     Block(Block),
+    /// `named`
+    Named(NamedClause),
     /// A clause that could not be parsed (already reported).
     Error(Span),
 }
@@ -765,6 +773,18 @@ pub struct InitClause {
     /// The instance's name.
     pub instance: Ident,
     /// The whole clause.
+    pub span: Span,
+}
+
+/// `named`: the labels of the initial state (each generator's name, and the names that
+/// implied parts take from it) identify their elements, so the planner tells states apart by
+/// the facts about each named element, as PDDL does with its objects. Without it, only the
+/// labels the goal pins (`@bread`) tell states apart, and states are identified up to
+/// isomorphism of everything else. Only elements of types no rule deletes count; facts that
+/// come and go, and elements rules create, are identified up to isomorphism either way.
+#[derive(Clone, Debug, PartialEq)]
+pub struct NamedClause {
+    /// The keyword.
     pub span: Span,
 }
 

@@ -3,10 +3,11 @@
 //!
 //! A `.cat` file holds schemas (finitely presented categories with attributes), instances
 //! (C-sets given by generators and equations), rules (DPO rewrite rules given as `keep`,
-//! `delete` and `add` blocks) and planning problems. [`parse`] turns the text into an
-//! [`ast::File`] and a list of [`Diagnostic`]s; [`load`] (or [`elaborate_file`] on a parsed
-//! file) resolves names, follows imports and elaborates everything into a [`Module`]: schemas,
-//! labelled C-sets, [`catplan_core::Rule`]s and [`ProblemDecl`]s.
+//! `delete` and `add` blocks) and planning problems (an initial instance, rules, a goal and,
+//! with `named`, states told apart by every initial element's name). [`parse`] turns the text
+//! into an [`ast::File`] and a list of [`Diagnostic`]s; [`load`] (or [`elaborate_file`] on a
+//! parsed file) resolves names, follows imports and elaborates everything into a [`Module`]:
+//! schemas, labelled C-sets, [`catplan_core::Rule`]s and [`ProblemDecl`]s.
 //!
 //! Neither fails nor panics on any input: a mistake is a diagnostic (the parser leaves an
 //! `Error` node and goes on), so one run reports many mistakes. Render a diagnostic with

@@ -25,6 +25,8 @@ pub enum PlanProblemError {
 }
 
 /// Assembles the planner's problem from an elaborated `.cat` problem (as `catplan plan` does).
+///
+/// A problem that says `named` gets [`Problem::with_named_elements`].
 pub fn to_plan_problem(module: &Module, decl: &ProblemDecl) -> Result<Problem, PlanProblemError> {
     let schema =
         module.schema(&decl.schema).ok_or_else(|| PlanProblemError::UnknownSchema(decl.schema.clone()))?.schema.clone();
@@ -51,6 +53,9 @@ pub fn to_plan_problem(module: &Module, decl: &ProblemDecl) -> Result<Problem, P
             .collect(),
     };
     let mut problem = Problem::new(schema, init, defs.iter().map(|d| d.rule.clone()).collect(), goal)?;
+    if decl.named {
+        problem = problem.with_named_elements();
+    }
     for (i, d) in defs.iter().enumerate() {
         problem = problem.with_generator_order(i, d.generator_order())?;
     }

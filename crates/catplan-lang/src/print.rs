@@ -119,6 +119,7 @@ impl Printer {
             ProblemClause::Init(i) => self.line(&format!("init {}", i.instance.text)),
             ProblemClause::Rules(r) => self.line(&format!("rules {}", names(&r.names))),
             ProblemClause::Block(b) => self.block(b),
+            ProblemClause::Named(_) => self.line("named"),
             ProblemClause::Error(_) => self.line("# <error>"),
         }
     }

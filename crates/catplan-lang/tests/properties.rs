@@ -144,9 +144,11 @@ fn problem() -> impl Strategy<Value = Problem> {
     let goal = block(&[BlockKind::Goal]).prop_map(ProblemClause::Block);
     let rules = names().prop_map(|names| ProblemClause::Rules(RulesClause { names, span: Span::default() }));
     let extra = prop_oneof![rules, block(KINDS).prop_map(ProblemClause::Block)];
-    let clauses = (init, goal, prop::collection::vec(extra, 0..3)).prop_map(|(i, g, mut rest)| {
+    let named = prop::option::of(Just(ProblemClause::Named(NamedClause { span: Span::default() })));
+    let clauses = (init, goal, named, prop::collection::vec(extra, 0..3)).prop_map(|(i, g, n, mut rest)| {
         rest.push(i);
         rest.push(g);
+        rest.extend(n);
         rest
     });
     (name(), type_name(), clauses.prop_shuffle()).prop_map(|(name, schema, clauses)| Problem {
@@ -264,6 +266,7 @@ const SNIPPETS: &[&str] = &[
     "set",
     "where",
     "cost",
+    "named",
     "not",
     "and",
     "true",

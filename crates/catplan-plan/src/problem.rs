@@ -76,9 +76,11 @@ pub struct Problem {
     /// Per rule, the names of its precondition generators (kept, then deleted) in the order a
     /// plan prints them; empty means "kept then deleted, each by object type and id".
     pub generator_order: Vec<Vec<String>>,
-    /// Whether every label of the initial state names its element for good (PDDL's objects),
+    /// Whether the labels of the initial state name their elements for good (PDDL's objects),
     /// so that states with the same facts about differently named elements are different;
-    /// otherwise only the labels the goal pins tell states apart.
+    /// otherwise only the labels the goal pins tell states apart. Only elements of types no
+    /// rule deletes count: a fact that comes and goes is known by what it relates, not by the
+    /// name its first copy had.
     pub named_elements: bool,
 }
 
@@ -180,14 +182,15 @@ impl Problem {
         self
     }
 
-    /// The labels that tell states apart: every initial label if elements are named, else
-    /// those the goal pins.
+    /// The labels that tell states apart: those the goal pins and, if elements are named, the
+    /// initial labels of every type no rule deletes from ([`Problem::named_elements`]).
     pub fn identifying_labels(&self) -> FxHashSet<Arc<str>> {
         let mut labels = self.goal.pinned_labels();
         if self.named_elements {
-            let s = &self.schema;
+            let deleted = |o: ObId| self.rules.iter().any(|r| r.lhs.n_parts(o) > r.glue.n_parts(o));
+            let lasting = self.schema.obs().filter(|&o| !deleted(o));
             labels.extend(
-                s.obs().flat_map(|o| self.init.parts(o).filter_map(move |p| self.init.label_arc(o, p))).cloned(),
+                lasting.flat_map(|o| self.init.parts(o).filter_map(move |p| self.init.label_arc(o, p))).cloned(),
             );
         }
         labels

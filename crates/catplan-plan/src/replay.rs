@@ -81,8 +81,9 @@ pub(crate) fn step_of(problem: &Problem, rule: usize, m: &Match, x: &CSet) -> Pl
 /// Labels the elements step `step` (1-based) created: `g_step` for effect generator `g`.
 pub(crate) fn label_created(rule: &Rule, rw: &mut Rewritten, step: usize) {
     let s = rule.rhs.schema().clone();
+    // Names are unique across all types (a plan names an element by its label alone).
+    let mut taken: Option<FxHashSet<String>> = None;
     for o in s.obs() {
-        let mut taken: Option<FxHashSet<String>> = None;
         for p in rule.rhs.parts(o) {
             if rule.glue.parts(o).any(|k| rule.r.at(o, k) == p) {
                 continue;
@@ -93,7 +94,8 @@ pub(crate) fn label_created(rule: &Rule, rw: &mut Rewritten, step: usize) {
                 continue;
             }
             let taken = taken.get_or_insert_with(|| {
-                rw.state.parts(o).filter_map(|q| rw.state.label(o, q).map(str::to_string)).collect()
+                let x = &rw.state;
+                s.obs().flat_map(|o| x.parts(o).filter_map(move |q| x.label(o, q).map(str::to_string))).collect()
             });
             let mut name = format!("{g}_{step}");
             let mut k = 2;

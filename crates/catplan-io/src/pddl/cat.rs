@@ -19,9 +19,9 @@
 //! - `nonmonic x, y` names generators, so an inequality between variables whose shared table
 //!   also holds elements implied by other variables cannot be said exactly.
 //!
-//! And one thing it does not say at all: the translation identifies states by the names of
-//! all objects ([`super::LoadOptions::identify_objects`]); a `.cat` problem identifies them up
-//! to renamings of the objects its goal does not name, which plans the same costs, slower.
+//! The problem says `named` when the translation identifies states by the names of all objects
+//! ([`super::LoadOptions::identify_objects`], the default), so the file's search stores the
+//! same states as the PDDL's.
 
 use super::lower::{free_nac, identifications, nac_of, Compat, Cond, Nac, Var};
 use super::names::{cat_ident, Names};
@@ -195,11 +195,17 @@ impl Writer<'_> {
         }
         // The problem.
         self.out.push('\n');
-        self.line(0, "# States are identified up to renamings of the objects the goal does not name.");
+        let named = self.t.problem.named_elements;
+        if !named {
+            self.line(0, "# States are identified up to renamings of the objects the goal does not name.");
+        }
         self.line(0, &format!("problem {pname} : {sname} {{"));
         self.line(1, &format!("init {iname}"));
         let rules: Vec<&str> = self.t.rules.iter().map(|r| r.name.as_str()).collect();
         self.line(1, &format!("rules {}", rules.join(", ")));
+        if named {
+            self.line(1, "named  # states are told apart by the objects' names, as in PDDL");
+        }
         self.in_goal = true;
         self.goal(&objs, unit.as_deref());
         self.line(0, "}");

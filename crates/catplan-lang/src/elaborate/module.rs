@@ -152,6 +152,11 @@ pub struct ProblemDecl {
     pub init: String,
     /// The rules' names, in order.
     pub rules: Vec<String>,
+    /// Whether the problem says `named`: every label of the initial state then identifies its
+    /// element, so states with the same facts about differently named elements are different
+    /// (PDDL's objects; [`catplan_plan::Problem::named_elements`]). Otherwise only the goal's
+    /// pins tell states apart.
+    pub named: bool,
     /// The goal pattern and its pins.
     pub goal: Pattern,
     /// The `forbid` blocks: patterns the final state must not contain alongside the goal (a

@@ -1,4 +1,4 @@
-//! Problems: `problem NAME : Schema { init, rules, goal, forbid, avoid }` to a
+//! Problems: `problem NAME : Schema { init, rules, named, goal, forbid, avoid }` to a
 //! [`ProblemDecl`]: the names of the items it uses, checked, and its patterns elaborated, with
 //! each `@label` a generator pinned to the initial element of that label.
 
@@ -100,6 +100,7 @@ pub(crate) fn elaborate(cx: &mut Cx<'_>, items: &Items<'_>, module: &Module, p: 
         schema: sdef.name.clone(),
         init: init.name.clone(),
         rules,
+        named: p.named(),
         goal,
         forbid,
         avoid,

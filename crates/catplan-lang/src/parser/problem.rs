@@ -1,12 +1,13 @@
-//! Parsing `problem NAME : Schema { init ...  rules ...  goal { } ... }`.
+//! Parsing `problem NAME : Schema { init ...  rules ...  named  goal { } ... }`.
 
 use super::{ListStyle, PResult, Parser, Sep};
-use crate::ast::{BlockKind, InitClause, Problem, ProblemClause, RulesClause};
+use crate::ast::{BlockKind, InitClause, NamedClause, Problem, ProblemClause, RulesClause};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
+use crate::token::TokenKind;
 
 /// The keywords that start a problem clause.
-pub(crate) const PROBLEM_KEYWORDS: [&str; 5] = ["init", "rules", "goal", "avoid", "forbid"];
+pub(crate) const PROBLEM_KEYWORDS: [&str; 6] = ["init", "rules", "named", "goal", "avoid", "forbid"];
 
 impl Parser {
     pub(crate) fn problem(&mut self) -> PResult<Problem> {
@@ -35,6 +36,9 @@ impl Parser {
             let names = self.adjacent_ident_list("a rule name")?;
             return Ok(ProblemClause::Rules(RulesClause { names, span: self.span_from(start) }));
         }
+        if self.at_word("named") {
+            return self.named_clause();
+        }
         if self.at_word("goal") {
             return block(self, BlockKind::Goal);
         }
@@ -47,20 +51,38 @@ impl Parser {
         Err(self.unknown_keyword(codes::UNKNOWN_PROBLEM_CLAUSE, "problem clause", &PROBLEM_KEYWORDS))
     }
 
-    /// Reports a second `init` or `goal`, and a missing one unless some clause failed to parse.
+    /// `named`, a bare keyword: nothing may follow it on its line but `;` or another clause.
+    fn named_clause(&mut self) -> PResult<ProblemClause> {
+        let span = self.bump().span;
+        let ends = self.at_line_start()
+            || self.at_eof()
+            || self.at(&TokenKind::Semi)
+            || self.at(&TokenKind::RBrace)
+            || PROBLEM_KEYWORDS.iter().any(|k| self.at_word(k));
+        if !ends {
+            let help = "`named` stands alone: it makes every label of the initial state identify its element";
+            return Err(self.error_expected("a line break after `named`", Some(help)));
+        }
+        Ok(ProblemClause::Named(NamedClause { span }))
+    }
+
+    /// Reports a second `init`, `named` or `goal`, and a missing `init` or `goal` unless some
+    /// clause failed to parse.
     fn check_problem_clauses(&mut self, problem: &Problem) {
         let mut inits = Vec::new();
+        let mut nameds = Vec::new();
         let mut goals = Vec::new();
         let mut broken = false;
         for clause in &problem.clauses {
             match clause {
                 ProblemClause::Init(i) => inits.push(i.span),
+                ProblemClause::Named(n) => nameds.push(n.span),
                 ProblemClause::Block(b) if b.kind == BlockKind::Goal => goals.push(b.keyword_span),
                 ProblemClause::Error(_) => broken = true,
                 _ => {}
             }
         }
-        for (keyword, spans) in [("init", &inits), ("goal", &goals)] {
+        for (keyword, spans) in [("init", &inits), ("named", &nameds), ("goal", &goals)] {
             for &again in spans.iter().skip(1) {
                 self.duplicate_clause(keyword, again, spans[0]);
             }

@@ -164,6 +164,32 @@ fn problem_clauses() {
 }
 
 #[test]
+fn named_is_a_bare_clause() {
+    let Item::Problem(p) = only(&parse_ok("problem p : S {\n init i\n goal { x : X }\n}").items) else { panic!() };
+    assert!(!p.named());
+    for src in [
+        "problem p : S {\n init i\n named\n goal { x : X }\n}",
+        "problem p : S { init i; named; goal { x : X } }",
+        "problem p : S { init i\n goal { x : X }\n named }",
+        "problem p : S {\n named goal { x : X }\n init i\n}",
+    ] {
+        let Item::Problem(p) = only(&parse_ok(src).items) else { panic!() };
+        assert!(p.named(), "{src}");
+        assert_eq!(p.init().unwrap().text, "i");
+        assert!(p.goal().is_some());
+        let ProblemClause::Named(n) = p.clauses.iter().find(|c| matches!(c, ProblemClause::Named(_))).unwrap() else {
+            panic!()
+        };
+        assert_eq!(&src[n.span.start as usize..n.span.end as usize], "named");
+    }
+    // Still a plain name elsewhere, in a goal too.
+    let src = "schema S { ob named }\nproblem p : S {\n init i\n goal {\n named : named\n named.f = x\n }\n}";
+    let Item::Problem(p) = &parse_ok(src).items[1] else { panic!() };
+    assert!(!p.named());
+    assert_eq!(p.goal().unwrap().body.stmts.len(), 2);
+}
+
+#[test]
 fn import_item() {
     let f = parse_ok("import \"lib/kitchen.cat\"\nschema S { }");
     let Item::Import(i) = &f.items[0] else { panic!() };
@@ -262,6 +288,14 @@ fn top_level_junk_is_skipped() {
 fn problem_checks() {
     assert_eq!(codes_of("problem p : S { rules a }"), [codes::MISSING_CLAUSE, codes::MISSING_CLAUSE]);
     assert_eq!(codes_of("problem p : S { init a\n init b\n goal { } }"), [codes::DUPLICATE_CLAUSE]);
+    assert_eq!(codes_of("problem p : S { init a\n named\n goal { }\n named }"), [codes::DUPLICATE_CLAUSE]);
+    // `named` takes nothing after it on its line.
+    let (_, diags) = crate::parse(FileId(0), "problem p : S { init a\n named elements\n goal { } }");
+    assert_eq!(diags.len(), 1);
+    assert_eq!(diags[0].message, "expected a line break after `named`, found `elements`");
+    // `name` is close to `named`.
+    let (_, diags) = crate::parse(FileId(0), "problem p : S { init a\n name\n goal { } }");
+    assert_eq!(diags[0].help.as_deref(), Some("did you mean `named`?"));
     assert_eq!(codes_of("problem p : S { int a\n goal { } }"), [codes::UNKNOWN_PROBLEM_CLAUSE]);
     assert_eq!(codes_of("problem p { init a\n goal { } }"), [codes::UNEXPECTED_TOKEN]);
     assert_eq!(codes_of("rule r { cost 1\n cost 2 }"), [codes::DUPLICATE_CLAUSE]);
