@@ -41,6 +41,9 @@ pub fn run(a: &ShowArgs) -> Result<(), Failure> {
             let _ = writeln!(t, "  init  {}", d.init);
             let _ =
                 writeln!(t, "  rules {}", if d.rules.is_empty() { "(none)".to_string() } else { d.rules.join(", ") });
+            if d.named {
+                let _ = writeln!(t, "  named (states are told apart by the names in `{}`)", d.init);
+            }
             if !d.goal.pins.is_empty() || d.forbid.iter().any(|f| !f.pattern.pins.is_empty()) {
                 let _ = writeln!(t, "  (`@name` is the element of `{}` labelled `name`)", d.init);
             }
@@ -57,6 +60,7 @@ pub fn run(a: &ShowArgs) -> Result<(), Failure> {
             let pat = |x: &catplan_core::CSet| format::cset_json(x, &pattern_names(x));
             let j = json!({
                 "kind": "problem", "name": d.name, "schema": d.schema, "init": d.init, "rules": d.rules,
+                "named": d.named,
                 "goal": pat(&d.goal.cset),
                 "pins": d.goal.pins.iter().map(|(o, p, l)| json!({"ob": d.goal.cset.schema().ob_name(*o), "part": p + 1, "label": l})).collect::<Vec<_>>(),
                 "forbid": d.forbid.iter().map(|f| pat(&f.pattern.cset)).collect::<Vec<_>>(),
