@@ -233,11 +233,21 @@ def fmt(v, spec):
     return "" if v is None else format(v, spec)
 
 
+# Searches shorter than this are left out of rate comparisons: timer granularity and start-up
+# work dominate them.
+MIN_RATE_SEARCH = 0.1
+
+
 def rate(x):
     """Expansions per second of search, if the planner reported both."""
     if x.get("expanded") and x.get("search"):
         return x["expanded"] / max(x["search"], 1e-3)
     return None
+
+
+def comparable_rate(x):
+    """The rate, if the search ran long enough to measure one."""
+    return rate(x) if (x.get("search") or 0) >= MIN_RATE_SEARCH else None
 
 
 # (catplan planner, peer, what the pair shares): expansion rates compared where the searches
@@ -250,14 +260,14 @@ RATE_PAIRS = [("catplan-bfs", "fd-blind", "blind search: breadth-first vs A* wit
 
 def rate_table(results, domains):
     """Per domain and planner pair: the median of catplan's expansion rate / the peer's."""
-    lines = ["## Expansion rates", "", "Median over the problems both solved of catplan's expansions per second of "
-             "search / the peer's (above 1: catplan expands faster), with the number of problems and catplan's "
-             "median rate.", "", "| domain | " + " | ".join(f"{a} / {b}" for a, b, _ in RATE_PAIRS) + " |",
+    lines = ["## Expansion rates", "", "Median over the problems both solved, each search taking at least "
+             f"{MIN_RATE_SEARCH} s, of catplan's expansions per second of search / the peer's (above 1: catplan "
+             "expands faster), with the number of problems and catplan's median rate.", "", "| domain | " + " | ".join(f"{a} / {b}" for a, b, _ in RATE_PAIRS) + " |",
              "|---|" + "---|" * len(RATE_PAIRS)]
     for d in domains:
         cells = []
         for a, b, _ in RATE_PAIRS:
-            pairs = [(rate(r["runs"][a]), rate(r["runs"][b])) for r in results if r["set"] == d
+            pairs = [(comparable_rate(r["runs"][a]), comparable_rate(r["runs"][b])) for r in results if r["set"] == d
                      and r["runs"].get(a, {}).get("solved") and r["runs"].get(b, {}).get("solved")]
             pairs = [(x, y) for x, y in pairs if x and y]
             if not pairs:
