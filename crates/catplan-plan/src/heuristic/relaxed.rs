@@ -28,12 +28,27 @@
 //! 3 of them grounds `move` for those 3 loaves only.
 //!
 //! Preferred operators: the actions of the hFF relaxed plan applicable in the state.
+//!
+//! # Layout
+//! The ground actions are stored flat: their preconditions, and per fact the actions it is a
+//! precondition of, as compressed rows ([`Rows`]); per action, a 16-byte [`Slot`] holds what
+//! a sweep counts and sums and where the action's effects start in one array of them all, so
+//! reaching a precondition touches one cache line. A sweep resets the slots and takes facts
+//! from a radix heap ([`Queue`]) in the order a binary heap of `(cost, fact)` would, so ties
+//! fall as they always did.
+//!
+//! The universe is built rule by rule to a fixpoint, and a rule is searched again only after
+//! a rewrite changed the universe. Most relaxed applications create only elements that exist
+//! already (a new part of a relation declared `unique` is merged into its duplicate); where
+//! every part a rule creates is such a relation, its applications look the duplicates up
+//! ([`probe`]) and rewrite only when one is missing.
 
 use crate::goal::with_pin_labels;
 use crate::problem::Problem;
 use crate::successor::Successors;
 use catplan_core::{pushout, CSet, HomId, HomOptions, Morphism, ObId, ObSet, Part, Rule, SearchPlan, UNDEF};
 use rustc_hash::{FxHashMap, FxHashSet};
+use smallvec::SmallVec;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 use std::ops::ControlFlow;
@@ -83,13 +98,55 @@ pub(crate) enum RelaxedKind {
     Ff,
 }
 
+/// Rows of `u32`s stored flat (compressed sparse rows): row `i` is
+/// `items[start[i]..start[i + 1]]`.
 #[derive(Clone, Debug)]
-struct GroundAction {
-    /// The rule (`u32::MAX` for a goal action).
-    rule: u32,
-    cost: f64,
-    pre: Box<[u32]>,
-    add: Box<[u32]>,
+struct Rows {
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl Rows {
+    /// No rows.
+    fn new() -> Rows {
+        Rows { start: vec![0], items: Vec::new() }
+    }
+
+    /// Appends a row.
+    fn push(&mut self, row: impl IntoIterator<Item = u32>) {
+        self.items.extend(row);
+        self.start.push(self.items.len() as u32);
+    }
+
+    /// Row `i`.
+    fn row(&self, i: usize) -> &[u32] {
+        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+
+    /// The length of each row.
+    fn lens(&self) -> Vec<u32> {
+        self.start.windows(2).map(|w| w[1] - w[0]).collect()
+    }
+
+    /// The transpose: row `j` lists, in increasing order, the rows `i` that hold `j`.
+    fn transpose(&self, n: usize) -> Rows {
+        let mut start = vec![0u32; n + 1];
+        for &j in &self.items {
+            start[j as usize + 1] += 1;
+        }
+        for j in 0..n {
+            start[j + 1] += start[j];
+        }
+        let mut next = start.clone();
+        let mut items = vec![0u32; self.items.len()];
+        for i in 0..self.start.len() - 1 {
+            for &j in self.row(i) {
+                items[next[j as usize] as usize] = i as u32;
+                next[j as usize] += 1;
+            }
+        }
+        Rows { start, items }
+    }
 }
 
 /// Per rule: what the relaxation needs to know of its shape.
@@ -101,13 +158,15 @@ struct RuleParts {
     added: Vec<(ObId, Part, Part)>,
     /// `L`'s top parts.
     tops: Vec<(ObId, Part)>,
+    /// All `L` parts, type by type: the order of a flat match's images.
+    flat: Vec<(ObId, Part)>,
 }
 
 /// A search with some precondition parts bound, and the images to run it from.
 type BoundPlan = (Vec<(ObId, Part)>, SearchPlan, Vec<Vec<Part>>);
 
-/// A table keyed by rule and a tuple of facts.
-type FactTable<V> = FxHashMap<(u32, Box<[u32]>), V>;
+/// A table keyed by a tuple of facts (one per rule).
+type FactTable<V> = FxHashMap<Box<[u32]>, V>;
 
 /// Caps on the universe.
 const MAX_FACTS: usize = 200_000;
@@ -117,11 +176,22 @@ const MAX_ACTIONS: usize = 2_000_000;
 #[derive(Debug)]
 pub(crate) struct Relaxation {
     n_facts: usize,
-    actions: Vec<GroundAction>,
-    /// Fact → actions that have it as a precondition.
-    pre_of: Vec<Vec<u32>>,
-    action_index: FactTable<u32>,
-    creations: FactTable<Box<[u32]>>,
+    /// Per ground action: its preconditions.
+    pre: Rows,
+    /// Per ground action: how many preconditions it has.
+    n_pre: Vec<u32>,
+    /// Per ground action: its cost.
+    costs: ActionCosts,
+    /// The effects of all ground actions, each action's in the range its [`Slot`] gives.
+    add: Vec<u32>,
+    /// The ground actions without preconditions.
+    no_pre: Vec<u32>,
+    /// Per fact: the actions that have it as a precondition.
+    pre_of: Rows,
+    /// Per rule: its ground actions by the facts of their matches.
+    action_index: Vec<FactTable<u32>>,
+    /// Per rule: the facts its relaxed applications create, by the facts of the glue's image.
+    creations: Vec<FactTable<Box<[u32]>>>,
     parts: Vec<RuleParts>,
     offsets: Vec<Vec<usize>>,
     init_facts: FactCols,
@@ -129,28 +199,208 @@ pub(crate) struct Relaxation {
     /// Facts present in every reachable state (left out of preconditions).
     always: Vec<bool>,
     // Evaluation buffers.
-    heap: BinaryHeap<Reverse<(Key, u32)>>,
+    queue: Queue,
     marked: Vec<bool>,
     in_plan: Vec<bool>,
     cost: Vec<f64>,
     achiever: Vec<u32>,
-    unsat: Vec<u32>,
-    acc: Vec<f64>,
+    /// Per ground action, and one more to end the last one's effects.
+    slots: Vec<Slot>,
 }
 
-/// Ordered `f64` for the heap.
-#[derive(Clone, Copy, Debug, PartialEq)]
-struct Key(f64);
-impl Eq for Key {}
-impl PartialOrd for Key {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
+/// A ground action during a sweep: how many of its preconditions are not reached yet and the
+/// costs of those reached, combined (summed for hadd and hFF; unused by hmax); and where its
+/// effects start in `add` (they end where the next action's start). Reaching a precondition
+/// touches this one slot (16 bytes, aligned not to straddle cache lines), not several arrays.
+#[derive(Clone, Copy, Debug)]
+#[repr(C, align(16))]
+struct Slot {
+    gathered: f64,
+    unsat: u32,
+    add_start: u32,
+}
+
+/// The costs of the ground actions: one number when the rules all cost the same.
+#[derive(Clone, Debug)]
+struct ActionCosts {
+    /// The goal actions (cost 0) come last, from this one on.
+    first_goal: usize,
+    /// The cost of every rule's actions, if the rules all cost the same.
+    same: Option<f64>,
+    /// Otherwise, each action's cost.
+    each: Vec<f64>,
+}
+
+impl ActionCosts {
+    /// The costs of ground actions costing `each` (the goal actions last, from `first_goal`).
+    fn new(each: Vec<f64>, first_goal: usize, rules: &[Rule]) -> ActionCosts {
+        let same = rules.first().map(|r| r.cost).filter(|&c| rules.iter().all(|r| r.cost == c));
+        ActionCosts { first_goal, same, each: if same.is_some() { Vec::new() } else { each } }
+    }
+
+    /// The cost of ground action `a`.
+    fn of(&self, a: usize) -> f64 {
+        match self.same {
+            Some(c) if a < self.first_goal => c,
+            Some(_) => 0.0,
+            None => self.each[a],
+        }
     }
 }
-impl Ord for Key {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        self.0.total_cmp(&o.0)
+
+/// The sweep's queue of facts by cost: a radix heap, which needs every cost pushed to be at
+/// least the last one popped (the sweep's costs only grow). Pops in order of cost, then of
+/// fact, like a binary heap of `(cost, fact)` pairs.
+#[derive(Debug)]
+struct Queue {
+    /// The key of the last pop.
+    last: u64,
+    /// The facts keyed `last`, a min-heap.
+    now: BinaryHeap<Reverse<u32>>,
+    /// `(key, fact)`s by the highest bit in which the key differs from `last`, plus one.
+    buckets: Vec<Vec<(u64, u32)>>,
+}
+
+impl Queue {
+    /// An empty queue.
+    fn new() -> Queue {
+        Queue { last: 0, now: BinaryHeap::new(), buckets: vec![Vec::new(); 65] }
     }
+
+    /// Empties the queue.
+    fn clear(&mut self) {
+        self.last = 0;
+        self.now.clear();
+        self.buckets.iter_mut().for_each(Vec::clear);
+    }
+
+    /// Adds a fact at a cost.
+    fn push(&mut self, c: f64, f: u32) {
+        let k = Self::key(c);
+        debug_assert!(k >= self.last, "the sweep's costs only grow");
+        self.push_key(k, f);
+    }
+
+    /// Removes the cheapest fact (the smallest of the cheapest), with its cost.
+    fn pop(&mut self) -> Option<(f64, u32)> {
+        if self.now.is_empty() {
+            // The cheapest bucket's smallest key is the next; its other keys now differ from
+            // it in lower bits only, so they all move to lower buckets.
+            let i = self.buckets.iter().position(|b| !b.is_empty())?;
+            let mut items = std::mem::take(&mut self.buckets[i]);
+            self.last = items.iter().map(|&(k, _)| k).min()?;
+            for (k, f) in items.drain(..) {
+                self.push_key(k, f);
+            }
+            self.buckets[i] = items;
+        }
+        let Reverse(f) = self.now.pop()?;
+        Some((Self::cost(self.last), f))
+    }
+
+    /// [`Queue::push`] with the key already made.
+    fn push_key(&mut self, k: u64, f: u32) {
+        if k == self.last {
+            self.now.push(Reverse(f));
+        } else {
+            self.buckets[(64 - (k ^ self.last).leading_zeros()) as usize].push((k, f));
+        }
+    }
+
+    /// A key that orders as [`f64::total_cmp`] orders the costs.
+    fn key(c: f64) -> u64 {
+        let b = c.to_bits();
+        if b >> 63 == 1 {
+            !b
+        } else {
+            b | 1 << 63
+        }
+    }
+
+    /// The cost of a key.
+    fn cost(k: u64) -> f64 {
+        f64::from_bits(if k >> 63 == 1 { k & !(1 << 63) } else { !k })
+    }
+}
+
+/// How to see, without rewriting, what a relaxed application of a rule creates when all of
+/// it exists already: per created part, the legs of its `unique` declaration, each with the
+/// type and the precondition part it points at.
+type Probe = Vec<Vec<(HomId, ObId, Part)>>;
+
+/// The [`Probe`] of a rule, if it has one: every part the rule creates is of a type declared
+/// `unique` exactly once, on legs that all point at kept parts, and no part of its relaxed
+/// effect carries attributes. An application whose created parts all have duplicates then
+/// merges them into those and leaves the universe as it was.
+fn probe(rule: &Rule, relaxed: &Rule, added: &[(ObId, Part, Part)]) -> Option<Probe> {
+    let s = rule.lhs.schema();
+    if s.obs().any(|o| !s.attrs_of(o).is_empty() && relaxed.rhs.n_parts(o) > 0) {
+        return None;
+    }
+    let legs = |o: ObId, p: Part| -> Option<Vec<(HomId, ObId, Part)>> {
+        let mut uniques = s.uniques().iter().filter(|u| u.ob == o);
+        let (Some(u), None) = (uniques.next(), uniques.next()) else { return None };
+        if u.homs.is_empty() {
+            return None;
+        }
+        let kept = |h: HomId| {
+            let (c, y) = (s.hom(h).codom, rule.rhs.subpart(p, h));
+            rule.glue.parts(c).find(|&k| rule.r.at(c, k) == y).map(|k| (h, c, rule.l.at(c, k)))
+        };
+        u.homs.iter().map(|&h| kept(h)).collect()
+    };
+    added.iter().map(|&(o, p, _)| legs(o, p)).collect()
+}
+
+/// The parts of `u` that a relaxed application at `images` (flat, `offsets` per type) would
+/// merge its created parts into, if each has a duplicate there; the rewrite keeps the first
+/// one of its first leg's preimages, so that one is taken.
+fn existing_duplicates(u: &CSet, probe: Option<&Probe>, images: &[Part], offsets: &[usize]) -> Option<Vec<Part>> {
+    let target = |c: ObId, x: Part| images[offsets[c.idx()] + x as usize];
+    probe?
+        .iter()
+        .map(|legs| {
+            let (&(first, c, x), rest) = legs.split_first()?;
+            u.incident(target(c, x), first)
+                .iter()
+                .copied()
+                .find(|&y| rest.iter().all(|&(h, c, x)| u.subpart(y, h) == target(c, x)))
+        })
+        .collect()
+}
+
+/// The parts of `u` a relaxed application at match `m` merges its created parts into, if it
+/// creates nothing (the check of [`existing_duplicates`] in debug builds).
+fn created_in_place(
+    relaxed: &Rule,
+    u: &CSet,
+    m: &catplan_core::Match,
+    added: &[(ObId, Part, Part)],
+) -> Option<Vec<Part>> {
+    let rw = relaxed.rewrite(u, m).ok().filter(|rw| rw.added.is_empty())?;
+    Some(added.iter().map(|&(o, _, p)| rw.rhs_images[o.idx()][p as usize]).collect())
+}
+
+/// Numbers the elements a relaxed rewrite added as new facts. Returns the grown universe and
+/// the facts of the parts the rule creates (`added`).
+fn number_new_facts(
+    rw: catplan_core::Rewritten,
+    gid: &mut [Vec<u32>],
+    n_facts: &mut u32,
+    added: &[(ObId, Part, Part)],
+) -> Result<(CSet, Box<[u32]>), RelaxError> {
+    let catplan_core::Rewritten { state: new, rhs_images, .. } = rw;
+    for o in new.schema().obs() {
+        for _ in gid[o.idx()].len() as u32..new.n_parts(o) {
+            gid[o.idx()].push(*n_facts);
+            *n_facts += 1;
+        }
+    }
+    if *n_facts as usize > MAX_FACTS {
+        return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
+    }
+    let created = added.iter().map(|&(o, _, p)| gid[o.idx()][rhs_images[o.idx()][p as usize] as usize]).collect();
+    Ok((new, created))
 }
 
 /// The parts of a pattern nothing else in it points at, plus parts on cycles no top reaches.
@@ -215,6 +465,7 @@ impl Relaxation {
         let mut parts = Vec::new();
         let mut plans = Vec::new();
         let mut offsets = Vec::new();
+        let mut probes = Vec::new();
         for rule in &problem.rules {
             if !rule.updates.is_empty() {
                 return Err(RelaxError::Unsupported { rule: rule.name.clone(), why: "updates attributes".into() });
@@ -228,13 +479,15 @@ impl Relaxation {
                 .flat_map(|o| rule.glue.parts(o).map(move |k| (o, k)))
                 .map(|(o, k)| (o, rule.l.at(o, k)))
                 .collect();
-            let added = s
+            let added: Vec<_> = s
                 .obs()
                 .flat_map(|o| rule.rhs.parts(o).map(move |p| (o, p)))
                 .filter(|&(o, p)| !rule.glue.parts(o).any(|k| rule.r.at(o, k) == p))
                 .map(|(o, p)| (o, p, leg_r.at(o, p)))
                 .collect();
-            parts.push(RuleParts { glue_in_l, added, tops: tops(&rule.lhs) });
+            probes.push(probe(rule, &rr, &added));
+            let flat = s.obs().flat_map(|o| rule.lhs.parts(o).map(move |x| (o, x))).collect();
+            parts.push(RuleParts { glue_in_l, added, tops: tops(&rule.lhs), flat });
             let mut off = Vec::new();
             let mut n = 0;
             for o in s.obs() {
@@ -253,9 +506,10 @@ impl Relaxation {
             n_facts += u.n_parts(o);
         }
         let init_facts: FactCols = gid.iter().map(|c| Arc::new(c.clone())).collect();
-        let mut actions: Vec<GroundAction> = Vec::new();
-        let mut action_index: FactTable<u32> = FxHashMap::default();
-        let mut creations: FactTable<Box<[u32]>> = FxHashMap::default();
+        let mut cost_of: Vec<f64> = Vec::new();
+        let (mut pre, mut add) = (Rows::new(), Rows::new());
+        let mut action_index: Vec<FactTable<u32>> = problem.rules.iter().map(|_| FactTable::default()).collect();
+        let mut creations: Vec<FactTable<Box<[u32]>>> = problem.rules.iter().map(|_| FactTable::default()).collect();
         let fact_of =
             |gid: &Vec<Vec<u32>>, rule: usize, images: &[Part], o: ObId, x: Part, offsets: &Vec<Vec<usize>>| {
                 gid[o.idx()][images[offsets[rule][o.idx()] + x as usize] as usize]
@@ -279,69 +533,76 @@ impl Relaxation {
             }
             plans.push(by_shape);
         }
+        let mut found: Vec<Part> = Vec::new();
+        let (mut lkey, mut kkey): (Vec<u32>, Vec<u32>) = (Vec::new(), Vec::new());
+        // The universe changes only by rewrites: a rule run again with none done since its last
+        // run would find only matches it has grounded already.
+        let (mut rewrites, mut seen_at) = (0usize, vec![usize::MAX; problem.rules.len()]);
         let mut changed = true;
         while changed {
             changed = false;
             for (ri, rule) in problem.rules.iter().enumerate() {
-                let mut found: Vec<Box<[Part]>> = Vec::new();
+                if std::mem::replace(&mut seen_at[ri], rewrites) == rewrites {
+                    continue;
+                }
+                // Every match, its images flat, part by part.
+                found.clear();
+                let mut n_found = 0;
                 for (_, plan, values) in &plans[ri] {
                     for vs in values {
                         let _ = plan.run(&u, vs, None, &mut |a| {
-                            let mut v = Vec::with_capacity(rule.lhs.size());
-                            for o in s.obs() {
-                                for x in rule.lhs.parts(o) {
-                                    v.push(a.get(o, x));
-                                }
-                            }
-                            found.push(v.into_boxed_slice());
+                            found.extend(parts[ri].flat.iter().map(|&(o, x)| a.get(o, x)));
+                            n_found += 1;
                             ControlFlow::Continue(())
                         });
                     }
                 }
-                for images in found {
-                    let lkey: Box<[u32]> = images_to_facts(&gid, rule, &images);
-                    if action_index.contains_key(&(ri as u32, lkey.clone())) {
+                let width = rule.lhs.size();
+                for i in 0..n_found {
+                    let images = &found[i * width..(i + 1) * width];
+                    lkey.clear();
+                    lkey.extend(parts[ri].flat.iter().zip(images).map(|(&(o, _), &x)| gid[o.idx()][x as usize]));
+                    if action_index[ri].contains_key(lkey.as_slice()) {
                         continue;
                     }
-                    let kkey: Box<[u32]> =
-                        parts[ri].glue_in_l.iter().map(|&(o, x)| fact_of(&gid, ri, &images, o, x, &offsets)).collect();
-                    let add = match creations.get(&(ri as u32, kkey.clone())) {
-                        Some(a) => a.clone(),
-                        None => {
-                            let m = succ.unflatten(ri, &images, &u);
-                            let before: Vec<u32> = s.obs().map(|o| u.n_parts(o)).collect();
-                            // In place (the universe's columns are not shared): a rewrite
-                            // costs what it adds, not the universe's size.
-                            let catplan_core::Rewritten { state: new, rhs_images, .. } = relaxed[ri]
-                                .rewrite_owned(u, &m)
-                                .map_err(|e| RelaxError::Rewrite { rule: rule.name.clone(), err: e.to_string() })?;
-                            for o in s.obs() {
-                                for _ in before[o.idx()]..new.n_parts(o) {
-                                    gid[o.idx()].push(n_facts);
-                                    n_facts += 1;
-                                }
+                    kkey.clear();
+                    kkey.extend(parts[ri].glue_in_l.iter().map(|&(o, x)| fact_of(&gid, ri, images, o, x, &offsets)));
+                    if !creations[ri].contains_key(kkey.as_slice()) {
+                        let added = &parts[ri].added;
+                        let created = match existing_duplicates(&u, probes[ri].as_ref(), images, &offsets[ri]) {
+                            Some(dups) => {
+                                debug_assert_eq!(
+                                    Some(&dups),
+                                    created_in_place(&relaxed[ri], &u, &succ.unflatten(ri, images, &u), added).as_ref(),
+                                    "the probe of `{}` agrees with its rewrite",
+                                    rule.name
+                                );
+                                dups.iter().zip(added).map(|(&y, &(o, _, _))| gid[o.idx()][y as usize]).collect()
                             }
-                            if n_facts as usize > MAX_FACTS {
-                                return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
+                            None => {
+                                rewrites += 1;
+                                let m = succ.unflatten(ri, images, &u);
+                                // In place (the universe's columns are not shared): a rewrite
+                                // costs what it adds, not the universe's size.
+                                let rw = relaxed[ri]
+                                    .rewrite_owned(u, &m)
+                                    .map_err(|e| RelaxError::Rewrite { rule: rule.name.clone(), err: e.to_string() })?;
+                                let (grown, created) = number_new_facts(rw, &mut gid, &mut n_facts, added)?;
+                                u = grown;
+                                created
                             }
-                            u = new;
-                            let add: Box<[u32]> = parts[ri]
-                                .added
-                                .iter()
-                                .map(|&(o, _, p)| gid[o.idx()][rhs_images[o.idx()][p as usize] as usize])
-                                .collect();
-                            creations.insert((ri as u32, kkey), add.clone());
-                            add
-                        }
-                    };
-                    let mut pre: Vec<u32> =
-                        parts[ri].tops.iter().map(|&(o, x)| fact_of(&gid, ri, &images, o, x, &offsets)).collect();
-                    pre.sort_unstable();
-                    pre.dedup();
-                    let id = actions.len() as u32;
-                    actions.push(GroundAction { rule: ri as u32, cost: rule.cost, pre: pre.into(), add });
-                    action_index.insert((ri as u32, lkey), id);
-                    if actions.len() > MAX_ACTIONS {
+                        };
+                        creations[ri].insert(kkey.as_slice().into(), created);
+                    }
+                    let mut needs: Vec<u32> =
+                        parts[ri].tops.iter().map(|&(o, x)| fact_of(&gid, ri, images, o, x, &offsets)).collect();
+                    needs.sort_unstable();
+                    needs.dedup();
+                    action_index[ri].insert(lkey.as_slice().into(), cost_of.len() as u32);
+                    cost_of.push(rule.cost);
+                    pre.push(needs);
+                    add.push(creations[ri][kkey.as_slice()].iter().copied());
+                    if cost_of.len() > MAX_ACTIONS {
                         return Err(RelaxError::TooLarge { what: "ground actions", cap: MAX_ACTIONS });
                     }
                     changed = true;
@@ -349,18 +610,20 @@ impl Relaxation {
             }
         }
         // Goal actions: every relaxed match of the goal (pins respected).
-        let goal_fact = n_facts;
+        let (goal_fact, first_goal) = (n_facts, cost_of.len());
         let gp = with_pin_labels(&problem.goal.pattern, &problem.goal.pins);
         let gplan = SearchPlan::compile(&gp, &HomOptions { labels: true, ..Default::default() }, &[]);
         let gtops = tops(&gp);
         let mut seen: FxHashSet<Box<[u32]>> = FxHashSet::default();
         let _ = gplan.run(&u, &[], None, &mut |a| {
-            let mut pre: Vec<u32> = gtops.iter().map(|&(o, x)| gid[o.idx()][a.get(o, x) as usize]).collect();
-            pre.sort_unstable();
-            pre.dedup();
-            let pre: Box<[u32]> = pre.into();
-            if seen.insert(pre.clone()) {
-                actions.push(GroundAction { rule: u32::MAX, cost: 0.0, pre, add: Box::new([goal_fact]) });
+            let mut needs: Vec<u32> = gtops.iter().map(|&(o, x)| gid[o.idx()][a.get(o, x) as usize]).collect();
+            needs.sort_unstable();
+            needs.dedup();
+            let needs: Box<[u32]> = needs.into();
+            if seen.insert(needs.clone()) {
+                cost_of.push(0.0);
+                pre.push(needs.iter().copied());
+                add.push([goal_fact]);
             }
             ControlFlow::Continue(())
         });
@@ -373,23 +636,24 @@ impl Relaxation {
                 always[f as usize] = true;
             }
         }
-        for a in &mut actions {
-            if a.pre.iter().any(|&f| always[f as usize]) {
-                a.pre = a.pre.iter().copied().filter(|&f| !always[f as usize]).collect();
-            }
+        let n_actions = cost_of.len();
+        let mut kept = Rows::new();
+        for i in 0..n_actions {
+            kept.push(pre.row(i).iter().copied().filter(|&f| !always[f as usize]));
         }
+        let pre = kept;
         let n_all = n_facts as usize + 1;
-        let mut pre_of: Vec<Vec<u32>> = vec![Vec::new(); n_all];
-        for (i, a) in actions.iter().enumerate() {
-            for &f in a.pre.iter() {
-                pre_of[f as usize].push(i as u32);
-            }
-        }
-        let n_actions = actions.len();
+        let n_pre = pre.lens();
+        let slots = add.start.iter().map(|&add_start| Slot { gathered: 0.0, unsat: 0, add_start }).collect();
         Ok(Relaxation {
             n_facts: n_all,
-            actions,
-            pre_of,
+            pre_of: pre.transpose(n_all),
+            pre,
+            no_pre: (0..n_actions as u32).filter(|&a| n_pre[a as usize] == 0).collect(),
+            n_pre,
+            costs: ActionCosts::new(cost_of, first_goal, &problem.rules),
+            add: add.items,
+            slots,
             action_index,
             creations,
             parts,
@@ -398,18 +662,16 @@ impl Relaxation {
             goal_fact,
             cost: vec![f64::INFINITY; n_all],
             always,
-            heap: BinaryHeap::new(),
+            queue: Queue::new(),
             marked: vec![false; n_all],
             in_plan: vec![false; n_actions],
             achiever: vec![u32::MAX; n_all],
-            unsat: vec![0; n_actions],
-            acc: vec![0.0; n_actions],
         })
     }
 
     /// The number of facts and ground actions (goal actions included).
     pub(crate) fn size(&self) -> (usize, usize) {
-        (self.n_facts - 1, self.actions.len())
+        (self.n_facts - 1, self.n_pre.len())
     }
 
     /// The facts of the initial state's elements.
@@ -449,8 +711,8 @@ impl Relaxation {
             out[o.idx()] = Arc::new(col);
         }
         let fact = |o: ObId, x: Part| parent[o.idx()][images[self.offsets[rule][o.idx()] + x as usize] as usize];
-        let kkey: Box<[u32]> = self.parts[rule].glue_in_l.iter().map(|&(o, x)| fact(o, x)).collect();
-        if let Some(add) = self.creations.get(&(rule as u32, kkey)) {
+        let kkey: SmallVec<[u32; 16]> = self.parts[rule].glue_in_l.iter().map(|&(o, x)| fact(o, x)).collect();
+        if let Some(add) = self.creations[rule].get(kkey.as_slice()) {
             for (&(o, p, _), &f) in self.parts[rule].added.iter().zip(add.iter()) {
                 let y = rw.rhs_images[o.idx()][p as usize];
                 let col = Arc::make_mut(&mut out[o.idx()]);
@@ -465,54 +727,17 @@ impl Relaxation {
     /// Evaluates a state given its facts. Returns the estimate (infinite for a dead end) and,
     /// if asked, the preferred ground actions.
     pub(crate) fn evaluate(&mut self, facts: &FactCols, kind: RelaxedKind, want_preferred: bool) -> (f64, Vec<u32>) {
-        self.cost.iter_mut().for_each(|c| *c = f64::INFINITY);
-        self.achiever.iter_mut().for_each(|a| *a = u32::MAX);
-        for (u, a) in self.unsat.iter_mut().zip(&self.actions) {
-            *u = a.pre.len() as u32;
+        match kind {
+            RelaxedKind::Max => self.sweep::<false>(facts),
+            RelaxedKind::Add | RelaxedKind::Ff => self.sweep::<true>(facts),
         }
-        self.acc.iter_mut().for_each(|a| *a = 0.0);
-        let mut heap = std::mem::take(&mut self.heap);
-        heap.clear();
-        for col in facts {
-            for &f in col.iter() {
-                if f != UNKNOWN_FACT && !self.always[f as usize] && self.cost[f as usize] > 0.0 {
-                    self.cost[f as usize] = 0.0;
-                    heap.push(Reverse((Key(0.0), f)));
-                }
-            }
-        }
-        for i in 0..self.actions.len() {
-            if self.actions[i].pre.is_empty() {
-                self.fire(i as u32, &mut heap);
-            }
-        }
-        while let Some(Reverse((Key(c), f))) = heap.pop() {
-            if c > self.cost[f as usize] {
-                continue;
-            }
-            if f == self.goal_fact {
-                break;
-            }
-            for k in 0..self.pre_of[f as usize].len() {
-                let a = self.pre_of[f as usize][k] as usize;
-                self.acc[a] = match kind {
-                    RelaxedKind::Max => self.acc[a].max(c),
-                    _ => self.acc[a] + c,
-                };
-                self.unsat[a] -= 1;
-                if self.unsat[a] == 0 {
-                    self.fire(a as u32, &mut heap);
-                }
-            }
-        }
-        self.heap = heap;
         let hval = self.cost[self.goal_fact as usize];
         if !hval.is_finite() || (kind != RelaxedKind::Ff && !want_preferred) {
             return (hval, Vec::new());
         }
         // Extract the relaxed plan (best supporters by the sweep's costs).
-        self.marked.iter_mut().for_each(|m| *m = false);
-        self.in_plan.iter_mut().for_each(|m| *m = false);
+        self.marked.fill(false);
+        self.in_plan.fill(false);
         let mut stack = vec![self.goal_fact];
         let mut total = 0.0;
         let mut preferred = Vec::new();
@@ -524,64 +749,81 @@ impl Relaxation {
             if a == u32::MAX || std::mem::replace(&mut self.in_plan[a as usize], true) {
                 continue;
             }
-            let act = &self.actions[a as usize];
-            if act.rule != u32::MAX {
-                total += act.cost;
-                if act.pre.iter().all(|&p| self.cost[p as usize] == 0.0) {
+            let pre = self.pre.row(a as usize);
+            if (a as usize) < self.costs.first_goal {
+                total += self.costs.of(a as usize);
+                if pre.iter().all(|&p| self.cost[p as usize] == 0.0) {
                     preferred.push(a);
                 }
             }
-            stack.extend(act.pre.iter().copied());
+            stack.extend_from_slice(pre);
         }
         let h = if kind == RelaxedKind::Ff { total } else { hval };
         (h, preferred)
     }
 
-    fn fire(&mut self, a: u32, heap: &mut BinaryHeap<Reverse<(Key, u32)>>) {
-        let act = &self.actions[a as usize];
-        let c = act.cost + self.acc[a as usize];
-        for &g in act.add.iter() {
-            if c < self.cost[g as usize] {
-                self.cost[g as usize] = c;
-                self.achiever[g as usize] = a;
-                heap.push(Reverse((Key(c), g)));
+    /// The Dijkstra-like sweep from a state's facts, up to the goal: fills `cost` and
+    /// `achiever`. Facts are reached in order of cost, so the last precondition an action
+    /// reaches is its costliest: hmax takes that one, hadd and hFF (`ADD`) sum them all.
+    fn sweep<const ADD: bool>(&mut self, facts: &FactCols) {
+        let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, .. } = self;
+        cost.fill(f64::INFINITY);
+        achiever.fill(u32::MAX);
+        for (s, &n) in slots.iter_mut().zip(n_pre.iter()) {
+            s.unsat = n;
+            s.gathered = 0.0;
+        }
+        queue.clear();
+        for col in facts {
+            for &f in col.iter() {
+                if f != UNKNOWN_FACT && !always[f as usize] && cost[f as usize] > 0.0 {
+                    cost[f as usize] = 0.0;
+                    queue.push(0.0, f);
+                }
+            }
+        }
+        // An action's effects get its cost plus what it gathered from its preconditions.
+        let mut fire = |a: usize, gathered: f64, slots: &[Slot], cost: &mut [f64], queue: &mut Queue| {
+            let c = costs.of(a) + gathered;
+            for &g in &add[slots[a].add_start as usize..slots[a + 1].add_start as usize] {
+                if c < cost[g as usize] {
+                    cost[g as usize] = c;
+                    achiever[g as usize] = a as u32;
+                    queue.push(c, g);
+                }
+            }
+        };
+        for &a in &self.no_pre {
+            fire(a as usize, 0.0, slots, cost, queue);
+        }
+        while let Some((c, f)) = queue.pop() {
+            if c > cost[f as usize] {
+                continue;
+            }
+            if f == self.goal_fact {
+                break;
+            }
+            for &a in pre_of.row(f as usize) {
+                let p = &mut slots[a as usize];
+                if ADD {
+                    p.gathered += c;
+                }
+                p.unsat -= 1;
+                if p.unsat == 0 {
+                    let gathered = if ADD { p.gathered } else { c };
+                    fire(a as usize, gathered, slots, cost, queue);
+                }
             }
         }
     }
 
     /// The ground action of a real match (images in the parent state), if the universe has it.
     pub(crate) fn action_of(&self, rule: usize, images: &[Part], facts: &FactCols, lhs: &Rule) -> Option<u32> {
-        let key = images_to_facts_cols(facts, lhs, images);
-        self.action_index.get(&(rule as u32, key)).copied()
+        debug_assert_eq!(images.len(), lhs.lhs.size(), "a flat match of the rule");
+        let flat = self.parts[rule].flat.iter();
+        let key: SmallVec<[u32; 16]> = flat.zip(images).map(|(&(o, _), &x)| facts[o.idx()][x as usize]).collect();
+        self.action_index[rule].get(key.as_slice()).copied()
     }
-}
-
-/// The facts of a flat match's images (universe ids).
-fn images_to_facts(gid: &[Vec<u32>], rule: &Rule, images: &[Part]) -> Box<[u32]> {
-    let s = rule.lhs.schema();
-    let mut out = Vec::with_capacity(images.len());
-    let mut i = 0;
-    for o in s.obs() {
-        for _ in rule.lhs.parts(o) {
-            out.push(gid[o.idx()][images[i] as usize]);
-            i += 1;
-        }
-    }
-    out.into()
-}
-
-/// As [`images_to_facts`], from a state's fact columns.
-fn images_to_facts_cols(facts: &FactCols, rule: &Rule, images: &[Part]) -> Box<[u32]> {
-    let s = rule.lhs.schema();
-    let mut out = Vec::with_capacity(images.len());
-    let mut i = 0;
-    for o in s.obs() {
-        for _ in rule.lhs.parts(o) {
-            out.push(facts[o.idx()][images[i] as usize]);
-            i += 1;
-        }
-    }
-    out.into()
 }
 
 /// A relevant-fact template: the facts of type `.0` whose hom `h` points at the universe
