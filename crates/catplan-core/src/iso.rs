@@ -20,32 +20,28 @@ fn hash_of(f: impl FnOnce(&mut FxHasher)) -> u64 {
     h.finish()
 }
 
+/// Hashes what a part carries itself: its type, its label (if `labels`) and its attribute
+/// values (variables all look alike), the start of both colourings.
+fn hash_own(h: &mut FxHasher, x: &CSet, o: ObId, p: Part, labels: bool) {
+    o.hash(h);
+    if labels {
+        x.label(o, p).hash(h);
+    }
+    for &a in x.schema().attrs_of(o) {
+        match x.attr(p, a) {
+            Value::Var(_) => 0u8.hash(h),
+            v => v.hash(h),
+        }
+    }
+}
+
 /// Colours parts by refinement: start from type, label (if `labels`) and attribute values
 /// (variables all look alike), then repeatedly mix in the colours of each part's images and
 /// preimages, until the partition stops splitting.
 pub fn colours(x: &CSet, labels: bool) -> Colours {
     let s = x.schema();
-    let mut col: Colours = s
-        .obs()
-        .map(|o| {
-            x.parts(o)
-                .map(|p| {
-                    hash_of(|h| {
-                        o.hash(h);
-                        if labels {
-                            x.label(o, p).hash(h);
-                        }
-                        for &a in s.attrs_of(o) {
-                            match x.attr(p, a) {
-                                Value::Var(_) => 0u8.hash(h),
-                                v => v.hash(h),
-                            }
-                        }
-                    })
-                })
-                .collect()
-        })
-        .collect();
+    let mut col: Colours =
+        s.obs().map(|o| x.parts(o).map(|p| hash_of(|h| hash_own(h, x, o, p, labels))).collect()).collect();
     let mut classes = count_classes(&col);
     for _ in 0..x.size().max(1) {
         let next: Colours = s
@@ -133,16 +129,7 @@ pub fn key_colours_into(x: &CSet, labels: bool, out: &mut FlatColours, scratch: 
         let base = out.start[o.idx()];
         for p in x.parts(o) {
             let c = hash_of(|h| {
-                o.hash(h);
-                if labels {
-                    x.label(o, p).hash(h);
-                }
-                for &a in s.attrs_of(o) {
-                    match x.attr(p, a) {
-                        Value::Var(_) => 0u8.hash(h),
-                        v => v.hash(h),
-                    }
-                }
+                hash_own(h, x, o, p, labels);
                 for &hm in s.homs_out(o) {
                     out.col[out.start[s.hom(hm).codom.idx()] + x.subpart(p, hm) as usize].hash(h);
                 }

@@ -55,17 +55,10 @@ fn check(name: &str, domain: &str, problem: &str) -> (PddlTask, Option<f64>) {
     (task, cost)
 }
 
-/// Every ground action applicable in the initial state, as IPC lines, sorted.
+/// Every ground action applicable in the initial state, as IPC lines, sorted, each once (an
+/// action with several `exists` witnesses has one match per witness).
 fn applicable(task: &PddlTask) -> Vec<String> {
-    let r = catplan_plan::Replayer::new(&task.problem);
-    let steps: Vec<_> = r.matches().iter().map(|(i, m)| r.step_for(*i, m)).collect();
-    let mut v: Vec<String> = task
-        .ground_actions(&steps)
-        .into_iter()
-        .map(|g| catplan_pddl::write_plan(&catplan_pddl::Plan { steps: vec![g.expect("a step")], cost: None }))
-        .map(|l| l.trim().to_string())
-        .collect();
-    v.sort();
+    let mut v = pddl_support::applicable(task);
     v.dedup();
     v
 }

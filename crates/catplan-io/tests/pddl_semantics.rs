@@ -4,27 +4,14 @@
 //! not a precondition, deleting one fact twice), plus typing, `either`, constants, equality,
 //! action costs, negative goals, and the errors for what is not supported.
 
+mod pddl_support;
+
 use catplan_io::pddl::{load, load_with, LoadOptions, PddlErrorKind, PddlFile, PddlTask};
 use catplan_plan::{plan, validate, Algorithm, HeuristicKind, SearchConfig};
+use pddl_support::applicable;
 
 fn solve(task: &PddlTask) -> catplan_plan::SearchResult {
     plan(&task.problem, &SearchConfig::new(Algorithm::Astar, HeuristicKind::Blind)).expect("search runs")
-}
-
-/// Every ground action applicable in the initial state, as IPC lines, sorted.
-fn applicable(task: &PddlTask) -> Vec<String> {
-    let r = catplan_plan::Replayer::new(&task.problem);
-    let steps: Vec<_> = r.matches().iter().map(|(i, m)| r.step_for(*i, m)).collect();
-    let mut v: Vec<String> = task
-        .ground_actions(&steps)
-        .into_iter()
-        .map(|g| {
-            let g = g.expect("a step of the task");
-            catplan_pddl::write_plan(&catplan_pddl::Plan { steps: vec![g], cost: None }).trim().to_string()
-        })
-        .collect();
-    v.sort();
-    v
 }
 
 /// The facts of a predicate in a state (number of parts of its relation object).

@@ -8,7 +8,7 @@
 //! they point to (named objects and the facts about them, as in PDDL) skip the refinement: one
 //! pass codomains first colours them discretely ([`catplan_core::iso::key_colours`]).
 
-use catplan_core::iso::{colour_sum_hash, colours, invariant_hash_of, key_colours_into, FlatColours};
+use catplan_core::iso::{colour_sum_hash, colours, invariant_hash_of, key_colours_into, Colours, FlatColours};
 use catplan_core::{CSet, Part, Value};
 use rustc_hash::{FxHashMap, FxHasher};
 use serde::{Deserialize, Serialize};
@@ -127,8 +127,7 @@ impl StateStore {
         let hash = match self.mode {
             Dedupe::Isomorphism => {
                 let sc = &mut self.scratch;
-                sc.cx.colour(&x, &mut sc.sort);
-                sc.cx.hash(&x)
+                sc.cx.colour_and_hash(&x, &mut sc.sort)
             }
             Dedupe::Exact => exact_hash(&x),
             Dedupe::Off => 0,
@@ -211,22 +210,24 @@ struct Colouring {
 }
 
 impl Colouring {
-    /// Colours `x` (keys if they are discrete, else refinement).
-    fn colour(&mut self, x: &CSet, sort: &mut Vec<u64>) {
+    /// Colours `x` (keys if they are discrete, else refinement); returns the refinement's
+    /// colours by type when it was needed.
+    fn colour(&mut self, x: &CSet, sort: &mut Vec<u64>) -> Option<Colours> {
         self.keyed = key_colours_into(x, true, &mut self.colours, sort);
-        if !self.keyed {
-            self.colours.set_from(&colours(x, true));
+        if self.keyed {
+            return None;
         }
+        let nested = colours(x, true);
+        self.colours.set_from(&nested);
+        Some(nested)
     }
 
-    /// The invariant hash (whether a state's keys are discrete is itself invariant, so
-    /// isomorphic states take the same branch).
-    fn hash(&self, x: &CSet) -> u64 {
-        if self.keyed {
-            colour_sum_hash(x, &self.colours)
-        } else {
-            let nested: Vec<Vec<u64>> = x.schema().obs().map(|o| self.colours.of_type(o).to_vec()).collect();
-            invariant_hash_of(x, &nested)
+    /// Colours `x` and returns its invariant hash (whether a state's keys are discrete is
+    /// itself invariant, so isomorphic states take the same branch).
+    fn colour_and_hash(&mut self, x: &CSet, sort: &mut Vec<u64>) -> u64 {
+        match self.colour(x, sort) {
+            None => colour_sum_hash(x, &self.colours),
+            Some(nested) => invariant_hash_of(x, &nested),
         }
     }
 }

@@ -139,3 +139,19 @@ pub fn fd_search(fd: &Path, domain: &Path, problem: &Path) -> Option<String> {
         )
     }))
 }
+
+/// Every ground action applicable in the initial state, as IPC lines, sorted.
+pub fn applicable(task: &catplan_io::pddl::PddlTask) -> Vec<String> {
+    let r = catplan_plan::Replayer::new(&task.problem);
+    let steps: Vec<_> = r.matches().iter().map(|(i, m)| r.step_for(*i, m)).collect();
+    let mut v: Vec<String> = task
+        .ground_actions(&steps)
+        .into_iter()
+        .map(|g| {
+            let g = g.expect("a step of the task");
+            catplan_pddl::write_plan(&catplan_pddl::Plan { steps: vec![g], cost: None }).trim().to_string()
+        })
+        .collect();
+    v.sort();
+    v
+}
