@@ -55,6 +55,12 @@ use std::ops::ControlFlow;
 use std::sync::Arc;
 use thiserror::Error;
 
+mod negation;
+mod relevance;
+
+use negation::{add_negations, forbidden_facts, Forbidden, Grounded, RuleNegation};
+use relevance::relevant_bindings;
+
 /// A fact id for a state element the universe does not know (should not happen).
 pub(crate) const UNKNOWN_FACT: u32 = u32::MAX;
 
@@ -151,7 +157,7 @@ impl Rows {
 
 /// Per rule: what the relaxation needs to know of its shape.
 #[derive(Clone, Debug)]
-struct RuleParts {
+pub(super) struct RuleParts {
     /// `L` parts that are images of the glue, `(ob, L part)`, in glue order.
     glue_in_l: Vec<(ObId, Part)>,
     /// Parts the rule creates: `(ob, R part, part of the relaxed effect L +_K R)`.
@@ -160,6 +166,10 @@ struct RuleParts {
     tops: Vec<(ObId, Part)>,
     /// All `L` parts, type by type: the order of a flat match's images.
     flat: Vec<(ObId, Part)>,
+    /// The `L` parts the rule deletes.
+    deleted: Vec<(ObId, Part)>,
+    /// The NACs that forbid one fact each (see [`negation`]).
+    forbidden: Vec<Forbidden>,
 }
 
 /// A search with some precondition parts bound, and the images to run it from.
@@ -196,6 +206,8 @@ pub(crate) struct Relaxation {
     offsets: Vec<Vec<usize>>,
     init_facts: FactCols,
     goal_fact: u32,
+    /// The negated facts `(f, ¬f)`: `¬f` holds where `f` does not.
+    negated: Vec<(u32, u32)>,
     /// Facts present in every reachable state (left out of preconditions).
     always: Vec<bool>,
     // Evaluation buffers.
@@ -404,7 +416,7 @@ fn number_new_facts(
 }
 
 /// The parts of a pattern nothing else in it points at, plus parts on cycles no top reaches.
-fn tops(x: &CSet) -> Vec<(ObId, Part)> {
+pub(super) fn tops(x: &CSet) -> Vec<(ObId, Part)> {
     let s = x.schema().clone();
     let mut pointed: Vec<Vec<bool>> = s.obs().map(|o| vec![false; x.n_parts(o) as usize]).collect();
     for h in s.homs() {
@@ -487,7 +499,10 @@ impl Relaxation {
                 .collect();
             probes.push(probe(rule, &rr, &added));
             let flat = s.obs().flat_map(|o| rule.lhs.parts(o).map(move |x| (o, x))).collect();
-            parts.push(RuleParts { glue_in_l, added, tops: tops(&rule.lhs), flat });
+            let deleted =
+                s.obs().flat_map(|o| rule.lhs.parts(o).map(move |x| (o, x))).filter(|&(o, x)| !rule.is_kept(o, x));
+            let (deleted, forbidden) = (deleted.collect(), forbidden_facts(rule));
+            parts.push(RuleParts { glue_in_l, added, tops: tops(&rule.lhs), flat, deleted, forbidden });
             let mut off = Vec::new();
             let mut n = 0;
             for o in s.obs() {
@@ -508,6 +523,8 @@ impl Relaxation {
         let init_facts: FactCols = gid.iter().map(|c| Arc::new(c.clone())).collect();
         let mut cost_of: Vec<f64> = Vec::new();
         let (mut pre, mut add) = (Rows::new(), Rows::new());
+        // Per ground action: its rule and the facts of its match (for the negated facts).
+        let (mut rule_of, mut match_facts) = (Vec::new(), Rows::new());
         let mut action_index: Vec<FactTable<u32>> = problem.rules.iter().map(|_| FactTable::default()).collect();
         let mut creations: Vec<FactTable<Box<[u32]>>> = problem.rules.iter().map(|_| FactTable::default()).collect();
         let fact_of =
@@ -602,12 +619,29 @@ impl Relaxation {
                     cost_of.push(rule.cost);
                     pre.push(needs);
                     add.push(creations[ri][kkey.as_slice()].iter().copied());
+                    rule_of.push(ri as u32);
+                    match_facts.push(lkey.iter().copied());
                     if cost_of.len() > MAX_ACTIONS {
                         return Err(RelaxError::TooLarge { what: "ground actions", cap: MAX_ACTIONS });
                     }
                     changed = true;
                 }
             }
+        }
+        let negations: Vec<RuleNegation<'_>> = parts
+            .iter()
+            .zip(&offsets)
+            .map(|(rp, off)| RuleNegation {
+                forbidden: &rp.forbidden,
+                deleted: rp.deleted.iter().map(|&(o, x)| off[o.idx()] + x as usize).collect(),
+                offsets: off,
+            })
+            .collect();
+        let grounded = Grounded { u: &u, gid: &gid, rule_of: &rule_of, match_facts: &match_facts };
+        let negated = add_negations(&grounded, &negations, &mut n_facts, &mut pre, &mut add);
+        drop((negations, rule_of, match_facts));
+        if n_facts as usize > MAX_FACTS {
+            return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
         }
         // Goal actions: every relaxed match of the goal (pins respected).
         let (goal_fact, first_goal) = (n_facts, cost_of.len());
@@ -660,6 +694,7 @@ impl Relaxation {
             offsets,
             init_facts,
             goal_fact,
+            negated,
             cost: vec![f64::INFINITY; n_all],
             always,
             queue: Queue::new(),
@@ -766,7 +801,7 @@ impl Relaxation {
     /// `achiever`. Facts are reached in order of cost, so the last precondition an action
     /// reaches is its costliest: hmax takes that one, hadd and hFF (`ADD`) sum them all.
     fn sweep<const ADD: bool>(&mut self, facts: &FactCols) {
-        let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, .. } = self;
+        let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, negated, .. } = self;
         cost.fill(f64::INFINITY);
         achiever.fill(u32::MAX);
         for (s, &n) in slots.iter_mut().zip(n_pre.iter()) {
@@ -780,6 +815,13 @@ impl Relaxation {
                     cost[f as usize] = 0.0;
                     queue.push(0.0, f);
                 }
+            }
+        }
+        // `¬f` holds where `f` does not; an initial fact of a type no rule deletes always holds.
+        for &(f, nf) in negated.iter() {
+            if !always[f as usize] && cost[f as usize] > 0.0 {
+                cost[nf as usize] = 0.0;
+                queue.push(0.0, nf);
             }
         }
         // An action's effects get its cost plus what it gathered from its preconditions.
@@ -824,161 +866,4 @@ impl Relaxation {
         let key: SmallVec<[u32; 16]> = flat.zip(images).map(|(&(o, _), &x)| facts[o.idx()][x as usize]).collect();
         self.action_index[rule].get(key.as_slice()).copied()
     }
-}
-
-/// A relevant-fact template: the facts of type `.0` whose hom `h` points at the universe
-/// element `x`, for each `(h, x)` in `.1` (no constraint: every fact of the type).
-type Template = (ObId, Vec<(HomId, Part)>);
-
-/// A partial match of a rule's precondition: `(object type, L part, universe element)`.
-type Binding = Vec<(ObId, Part, Part)>;
-
-/// Templates beyond this many stop the analysis; every rule is then treated as relevant
-/// (correct, only slower).
-const MAX_TEMPLATES: usize = 10_000;
-
-/// Extends a partial assignment of `pattern`'s parts to universe elements along the homs
-/// (`x ↦ e` forces `x.h ↦ e.h`). `None` when two paths force different elements on one part.
-fn propagate(pattern: &CSet, u: &CSet, seeds: &[(ObId, Part, Part)]) -> Option<Vec<Vec<Part>>> {
-    let s = pattern.schema();
-    let mut det: Vec<Vec<Part>> = s.obs().map(|o| vec![UNDEF; pattern.n_parts(o) as usize]).collect();
-    let mut stack = Vec::new();
-    for &(o, p, e) in seeds {
-        match det[o.idx()][p as usize] {
-            UNDEF => {
-                det[o.idx()][p as usize] = e;
-                stack.push((o, p));
-            }
-            v if v != e => return None,
-            _ => {}
-        }
-    }
-    while let Some((o, p)) = stack.pop() {
-        let e = det[o.idx()][p as usize];
-        for &h in s.homs_out(o) {
-            let c = s.hom(h).codom;
-            let (q, v) = (pattern.subpart(p, h), u.subpart(e, h));
-            if q == UNDEF || v == UNDEF {
-                continue;
-            }
-            match det[c.idx()][q as usize] {
-                UNDEF => {
-                    det[c.idx()][q as usize] = v;
-                    stack.push((c, q));
-                }
-                w if w != v => return None,
-                _ => {}
-            }
-        }
-    }
-    Some(det)
-}
-
-/// The template of a pattern's top part: its type, with the homs whose targets are determined.
-fn template_of(pattern: &CSet, det: &[Vec<Part>], o: ObId, p: Part) -> Template {
-    let s = pattern.schema();
-    let cons = s
-        .homs_out(o)
-        .iter()
-        .filter_map(|&h| {
-            let q = pattern.subpart(p, h);
-            (q != UNDEF).then(|| det[s.hom(h).codom.idx()][q as usize]).filter(|&v| v != UNDEF).map(|v| (h, v))
-        })
-        .collect();
-    (o, cons)
-}
-
-/// Goal relevance (backward, lifted): per rule, the partial matches ([`Binding`]s) that a
-/// ground action must extend to be worth grounding; an empty binding admits every match, no
-/// binding at all means the rule is never grounded.
-///
-/// Relevant facts are described by [`Template`]s. The goal's templates are its top parts
-/// with every hom whose target the pins determine (a pinned part matches the one initial
-/// element with its label; a determined part determines what its homs point at). A rule
-/// regresses a template `(o, C)` through each part `p` of type `o` it creates: for each
-/// `(h, x)` in `C` with `p.h` a kept part, that kept part must match `x`; the binding is
-/// everything this determines in the precondition `L`, and the templates of `L`'s top parts
-/// under it are relevant in turn. To a fixpoint.
-///
-/// Why this keeps the heuristics right. The sweep gives the goal fact the cost of its
-/// cheapest relaxed derivation, and a derivation uses only actions that add, directly or
-/// through a chain of preconditions, a precondition of the goal: the backward-relevant
-/// actions. Each of those extends some binding: by induction along the chain, a relevant fact
-/// matches a template (the goal's preconditions do by construction; a fact that action `a`
-/// creates through part `p` has `f.h` = the image of `p.h`, which for a kept `p.h` is the
-/// match's image of that part, so `a`'s match agrees with the regressed binding, and `a`'s
-/// preconditions match the regressed templates since their determined homs are computed
-/// from the same match). So dropping the others leaves the goal's cost, and every relaxed
-/// plan of it, unchanged: hmax stays admissible, hadd and hFF are what they were, and an
-/// infinite value still proves a dead end, because forward reachability within the relevant
-/// actions reaches every relevant fact the full closure reaches (a relevant fact's achiever is
-/// itself relevant). Facts of real states that no relevant action creates are unknown to the
-/// universe and ignored, which is sound for the same reason. Templates are an
-/// over-approximation (attributes and non-kept targets are not tracked), which only costs
-/// speed; past [`MAX_TEMPLATES`] every rule counts as relevant.
-fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet) -> Vec<Vec<Binding>> {
-    let s = &problem.schema;
-    let all = || problem.rules.iter().map(|_| vec![Vec::new()]).collect();
-    // Goal templates from the pins.
-    let gp = &problem.goal.pattern;
-    let mut seeds = Vec::new();
-    for pin in &problem.goal.pins {
-        let mut hits = u.parts(pin.ob).filter(|&e| u.label(pin.ob, e) == Some(pin.label.as_str()));
-        if let (Some(e), None) = (hits.next(), hits.next()) {
-            seeds.push((pin.ob, pin.part, e));
-        }
-    }
-    let Some(gdet) = propagate(gp, u, &seeds) else { return all() };
-    let mut templates: Vec<Template> = Vec::new();
-    let add_template = |templates: &mut Vec<Template>, t: Template| {
-        // Skip a template that an existing one (fewer constraints, all shared) subsumes.
-        if !templates.iter().any(|(o, c)| *o == t.0 && c.iter().all(|x| t.1.contains(x))) {
-            templates.push(t);
-        }
-    };
-    for (o, p) in tops(gp) {
-        add_template(&mut templates, template_of(gp, &gdet, o, p));
-    }
-    let mut bindings: Vec<Vec<Binding>> = problem.rules.iter().map(|_| Vec::new()).collect();
-    let mut i = 0;
-    while i < templates.len() {
-        if templates.len() > MAX_TEMPLATES {
-            return all();
-        }
-        let (o, cons) = templates[i].clone();
-        i += 1;
-        for (ri, rule) in problem.rules.iter().enumerate() {
-            for &(_, p, _) in parts[ri].added.iter().filter(|a| a.0 == o) {
-                let mut seeds = Vec::new();
-                for &(h, x) in &cons {
-                    let c = s.hom(h).codom;
-                    let y = rule.rhs.subpart(p, h);
-                    if let Some(k) = rule.glue.parts(c).find(|&k| rule.r.at(c, k) == y) {
-                        seeds.push((c, rule.l.at(c, k), x));
-                    }
-                }
-                let Some(det) = propagate(&rule.lhs, u, &seeds) else { continue };
-                let b: Binding = s
-                    .obs()
-                    .flat_map(|ob| rule.lhs.parts(ob).map(move |x| (ob, x)))
-                    .filter(|&(ob, x)| det[ob.idx()][x as usize] != UNDEF)
-                    .map(|(ob, x)| (ob, x, det[ob.idx()][x as usize]))
-                    .collect();
-                if bindings[ri].contains(&b) {
-                    continue;
-                }
-                bindings[ri].push(b);
-                for &(to, tp) in &parts[ri].tops {
-                    add_template(&mut templates, template_of(&rule.lhs, &det, to, tp));
-                }
-            }
-        }
-    }
-    // An empty binding admits every match: the others add nothing.
-    for bs in &mut bindings {
-        if bs.iter().any(|b| b.is_empty()) {
-            *bs = vec![Vec::new()];
-        }
-    }
-    bindings
 }
