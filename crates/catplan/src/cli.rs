@@ -98,6 +98,10 @@ pub struct PlanArgs {
     /// Do not use preferred operators from the relaxed plan in the greedy searches.
     #[arg(long)]
     pub no_preferred: bool,
+    /// In lazy-gbfs with a relaxed heuristic, queue states by one estimate (with negative
+    /// conditions) instead of taking turns between the estimates without and with them.
+    #[arg(long)]
+    pub no_alternate: bool,
     /// Do not identify states up to isomorphism (compare exact ids instead).
     #[arg(long)]
     pub no_iso: bool,

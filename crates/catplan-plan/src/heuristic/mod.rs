@@ -120,12 +120,22 @@ impl Heuristic {
         }
     }
 
+    /// Whether [`Heuristic::evaluate`] can also estimate without negative conditions, and
+    /// the estimate differs for some state.
+    pub(crate) fn has_plain(&self) -> bool {
+        self.relaxation().is_some_and(Relaxation::has_negation)
+    }
+
+    /// The estimate at a state: with `negation` false, relaxed heuristics ignore negative
+    /// conditions (as they did before [`relaxed`] learned them; the greedy lazy search takes
+    /// turns between both).
     pub(crate) fn evaluate(
         &mut self,
         goal: &GoalChecker,
         x: &CSet,
         facts: Option<&FactCols>,
         want_preferred: bool,
+        negation: bool,
     ) -> Evaluation {
         match self {
             Heuristic::Blind => Evaluation { h: blind::blind(), preferred: Vec::new() },
@@ -134,7 +144,7 @@ impl Heuristic {
             }
             Heuristic::Relaxed { relax, kind } => {
                 let facts = facts.expect("relaxed heuristics track facts");
-                let (h, preferred) = relax.evaluate(facts, *kind, want_preferred);
+                let (h, preferred) = relax.evaluate(facts, *kind, want_preferred, negation);
                 Evaluation { h, preferred }
             }
         }

@@ -1,8 +1,10 @@
 //! Relaxed-plan heuristics (hmax, hadd, hFF) on the delete relaxation of the rules.
 //!
 //! # The relaxation
-//! A relaxed rule deletes nothing and ignores negative conditions, the dangling condition and
-//! guards, and it matches non-monically: a relaxed state only grows. The elements a relaxed
+//! A relaxed rule deletes nothing and ignores the dangling condition, guards and negative
+//! conditions other than the single-fact ones of [`negation`] (those become negated facts,
+//! held where their fact is absent and added by the actions that delete it), and it matches
+//! non-monically: a relaxed state only grows. The elements a relaxed
 //! application creates are identified by the rule and the image of its glue K (applying a
 //! rule again where its glue sits on the same elements creates nothing new), so the relaxed
 //! closure of the initial state — the *universe* — is finite whenever no rule can create
@@ -759,12 +761,24 @@ impl Relaxation {
         out
     }
 
-    /// Evaluates a state given its facts. Returns the estimate (infinite for a dead end) and,
-    /// if asked, the preferred ground actions.
-    pub(crate) fn evaluate(&mut self, facts: &FactCols, kind: RelaxedKind, want_preferred: bool) -> (f64, Vec<u32>) {
+    /// Whether some negative condition is part of the relaxation ([`negation`]).
+    pub(crate) fn has_negation(&self) -> bool {
+        !self.negated.is_empty()
+    }
+
+    /// Evaluates a state given its facts, with the negative conditions or (`negation` false)
+    /// without. Returns the estimate (infinite for a dead end) and, if asked, the preferred
+    /// ground actions.
+    pub(crate) fn evaluate(
+        &mut self,
+        facts: &FactCols,
+        kind: RelaxedKind,
+        want_preferred: bool,
+        negation: bool,
+    ) -> (f64, Vec<u32>) {
         match kind {
-            RelaxedKind::Max => self.sweep::<false>(facts),
-            RelaxedKind::Add | RelaxedKind::Ff => self.sweep::<true>(facts),
+            RelaxedKind::Max => self.sweep::<false>(facts, negation),
+            RelaxedKind::Add | RelaxedKind::Ff => self.sweep::<true>(facts, negation),
         }
         let hval = self.cost[self.goal_fact as usize];
         if !hval.is_finite() || (kind != RelaxedKind::Ff && !want_preferred) {
@@ -800,7 +814,8 @@ impl Relaxation {
     /// The Dijkstra-like sweep from a state's facts, up to the goal: fills `cost` and
     /// `achiever`. Facts are reached in order of cost, so the last precondition an action
     /// reaches is its costliest: hmax takes that one, hadd and hFF (`ADD`) sum them all.
-    fn sweep<const ADD: bool>(&mut self, facts: &FactCols) {
+    /// Without `negation` every negated fact holds from the start.
+    fn sweep<const ADD: bool>(&mut self, facts: &FactCols, negation: bool) {
         let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, negated, .. } = self;
         cost.fill(f64::INFINITY);
         achiever.fill(u32::MAX);
@@ -819,7 +834,7 @@ impl Relaxation {
         }
         // `¬f` holds where `f` does not; an initial fact of a type no rule deletes always holds.
         for &(f, nf) in negated.iter() {
-            if !always[f as usize] && cost[f as usize] > 0.0 {
+            if !negation || (!always[f as usize] && cost[f as usize] > 0.0) {
                 cost[nf as usize] = 0.0;
                 queue.push(0.0, nf);
             }

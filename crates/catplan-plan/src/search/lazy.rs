@@ -1,9 +1,14 @@
 //! Lazy greedy best-first search (deferred evaluation): the successors of a state are queued
 //! as (state, rule, match) with the state's estimate and are rewritten and evaluated only when
-//! taken from the queue. Preferred operators go into a second queue taken in turn with the
-//! first; each time a state beats the best estimate so far the preferred queue is boosted
-//! (taken the next [`BOOST`] times), as Fast Downward's lazy search does. The goal is tested
-//! when a successor is taken and stored.
+//! taken from the queue. The goal is tested when a successor is taken and stored.
+//!
+//! Queues are taken in turn, as in Fast Downward's lazy search: per estimate one of all
+//! successors and one of the preferred ones (successors the estimates' relaxed plans start
+//! with). Each time a state beats an estimate's best value so far the preferred queues are
+//! boosted: taken the next [`BOOST`] times. With
+//! [`SearchConfig::alternate`](super::SearchConfig::alternate) a relaxed heuristic whose
+//! relaxation keeps negative conditions gives two estimates: the relaxed plan without them,
+//! and the sum of that and the relaxed plan with them.
 
 use super::{Engine, Outcome};
 use crate::store::{Lookup, StateId};
@@ -11,6 +16,9 @@ use catplan_core::Part;
 use rustc_hash::FxHashSet;
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
+
+/// How many turns the preferred queues get after progress (Fast Downward's default boost).
+const BOOST: i64 = 1000;
 
 /// A queued successor.
 struct Op {
@@ -42,47 +50,72 @@ impl Ord for Entry {
     }
 }
 
-/// How many turns the preferred queue gets after progress (Fast Downward's default boost).
-const BOOST: i64 = 1000;
-
-/// The plain and preferred queues and the turns between them: the queue with the lower
-/// priority is taken next, and each take raises its priority by one.
+/// The queues: per estimate `i`, all successors at `2i` and the preferred ones at `2i + 1`.
+/// The non-empty queue with the lowest priority is taken next, and a take raises its
+/// priority by one.
 struct Queues {
-    open: BinaryHeap<Reverse<Entry>>,
-    pref: BinaryHeap<Reverse<Entry>>,
-    priority: [i64; 2],
-    best_h: f64,
+    heaps: Vec<BinaryHeap<Reverse<Entry>>>,
+    priority: Vec<i64>,
+    /// Per estimate, the best value seen.
+    best: Vec<f64>,
+    use_pref: bool,
 }
 
 impl Queues {
-    fn pop(&mut self) -> Option<Entry> {
-        let take_pref = !self.pref.is_empty() && (self.open.is_empty() || self.priority[1] < self.priority[0]);
-        let (queue, k) = if take_pref { (&mut self.pref, 1) } else { (&mut self.open, 0) };
-        self.priority[k] += 1;
-        queue.pop().map(|Reverse(e)| e)
+    fn new(estimates: usize, use_pref: bool) -> Queues {
+        let n = 2 * estimates;
+        Queues {
+            heaps: (0..n).map(|_| BinaryHeap::new()).collect(),
+            priority: vec![0; n],
+            best: vec![f64::INFINITY; estimates],
+            use_pref,
+        }
     }
-    /// Records a state's estimate, boosting the preferred queue on progress.
-    fn progress(&mut self, h: f64, use_pref: bool) {
-        if h < self.best_h {
-            self.best_h = h;
-            if use_pref {
-                self.priority[1] -= BOOST;
+
+    fn pop(&mut self) -> Option<Entry> {
+        let k = (0..self.heaps.len()).filter(|&k| !self.heaps[k].is_empty()).min_by_key(|&k| (self.priority[k], k))?;
+        self.priority[k] += 1;
+        self.heaps[k].pop().map(|Reverse(e)| e)
+    }
+
+    /// Queues a successor with each estimate's value.
+    fn push(&mut self, hs: &[f64], seq: u64, preferred: bool) {
+        for (i, &h) in hs.iter().enumerate() {
+            self.heaps[2 * i].push(Reverse(Entry { h, seq }));
+            if preferred {
+                self.heaps[2 * i + 1].push(Reverse(Entry { h, seq }));
             }
         }
     }
+
+    /// Records a state's estimates, boosting the preferred queues on progress.
+    fn progress(&mut self, hs: &[f64]) {
+        let mut better = false;
+        for (b, &h) in self.best.iter_mut().zip(hs) {
+            if h < *b {
+                *b = h;
+                better = true;
+            }
+        }
+        if better && self.use_pref {
+            self.priority.iter_mut().skip(1).step_by(2).for_each(|p| *p -= BOOST);
+        }
+    }
+
     fn len(&self) -> usize {
-        self.open.len() + self.pref.len()
+        self.heaps.iter().map(BinaryHeap::len).sum()
     }
 }
 
 pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
     let use_pref = e.config.preferred_operators && e.config.heuristic.has_preferred();
+    let plain = e.config.alternate && e.heuristic.has_plain();
     if e.is_goal(0) {
         return Outcome::Solved(0);
     }
     let mut ops: Vec<Op> = Vec::new();
-    let mut q = Queues { open: BinaryHeap::new(), pref: BinaryHeap::new(), priority: [0, 0], best_h: f64::INFINITY };
-    if !expand(e, 0, use_pref, &mut ops, &mut q) {
+    let mut q = Queues::new(1 + plain as usize, use_pref);
+    if !expand(e, 0, plain, &mut ops, &mut q) {
         return Outcome::Unsolvable;
     }
     loop {
@@ -102,31 +135,34 @@ pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
         if e.is_goal(c) {
             return Outcome::Solved(c);
         }
-        expand(e, c, use_pref, &mut ops, &mut q);
+        expand(e, c, plain, &mut ops, &mut q);
     }
 }
 
 /// Evaluates a state and queues its successors; `false` if it is a dead end.
-fn expand(e: &mut Engine<'_, '_>, id: StateId, use_pref: bool, ops: &mut Vec<Op>, q: &mut Queues) -> bool {
-    let ev = e.evaluate(id, use_pref);
+fn expand(e: &mut Engine<'_, '_>, id: StateId, plain: bool, ops: &mut Vec<Op>, q: &mut Queues) -> bool {
+    let ev = e.evaluate(id, q.use_pref);
     if !ev.h.is_finite() {
         e.stats.dead_ends += 1;
         return false;
     }
+    let mut preferred: FxHashSet<u32> = ev.preferred.into_iter().collect();
+    let hs = if plain {
+        let without = e.evaluate_plain(id, q.use_pref);
+        preferred.extend(without.preferred);
+        vec![without.h, without.h + ev.h]
+    } else {
+        vec![ev.h]
+    };
     e.nodes[id as usize].closed = true;
     e.stats.expanded += 1;
     e.tick(id, q.len());
-    q.progress(ev.h, use_pref);
-    let preferred: FxHashSet<u32> = ev.preferred.into_iter().collect();
+    q.progress(&hs);
     for (rule, images) in e.matches(id) {
-        let is_pref = use_pref && e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a));
+        let is_pref = q.use_pref && e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a));
         let seq = ops.len() as u64;
         ops.push(Op { parent: id, rule, images, done: false });
-        let entry = Entry { h: ev.h, seq };
-        if is_pref {
-            q.pref.push(Reverse(entry));
-        }
-        q.open.push(Reverse(entry));
+        q.push(&hs, seq, is_pref);
     }
     true
 }

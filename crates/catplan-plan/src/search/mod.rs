@@ -101,6 +101,13 @@ pub struct SearchConfig {
     /// Use the heuristic's preferred operators in the greedy searches (a second queue of
     /// preferred successors, taken in turn with the first); default on.
     pub preferred_operators: bool,
+    /// In the lazy greedy search with a relaxed heuristic whose relaxation keeps negative
+    /// conditions, queue states by two estimates taken in turn (as LAMA takes turns between
+    /// FF and its landmarks): the estimate without negative conditions, and the sum of it and
+    /// the estimate with them; default on. Counting the steps that clear the way (put the held
+    /// item down before the next) guides Taskography v3 and v4, where the plain estimate
+    /// plateaus; alone it misleads v2's greedy descent, where the plain estimate does not.
+    pub alternate: bool,
     /// How states are identified (default: up to isomorphism).
     pub dedupe: Dedupe,
     /// Resource limits.
@@ -117,6 +124,7 @@ impl Default for SearchConfig {
             weight: 2.0,
             depth_bound: 20,
             preferred_operators: true,
+            alternate: true,
             dedupe: Dedupe::Isomorphism,
             limits: Limits::default(),
             progress_every: 1000,
@@ -423,14 +431,21 @@ impl<'p, 'c> Engine<'p, 'c> {
         if !n.h.is_nan() && !want_preferred {
             return Evaluation { h: n.h, preferred: Vec::new() };
         }
-        let e =
-            self.heuristic.evaluate(&self.goal, self.store.get(id), self.facts[id as usize].as_ref(), want_preferred);
+        let (x, facts) = (self.store.get(id), self.facts[id as usize].as_ref());
+        let e = self.heuristic.evaluate(&self.goal, x, facts, want_preferred, true);
         self.stats.evaluated += 1;
         self.nodes[id as usize].h = e.h;
         if id == 0 {
             self.stats.initial_h = Some(e.h);
         }
         e
+    }
+
+    /// Evaluates the heuristic at a stored state without negative conditions (not cached;
+    /// see [`Heuristic::has_plain`]).
+    pub(crate) fn evaluate_plain(&mut self, id: StateId, want_preferred: bool) -> Evaluation {
+        let (x, facts) = (self.store.get(id), self.facts[id as usize].as_ref());
+        self.heuristic.evaluate(&self.goal, x, facts, want_preferred, false)
     }
 
     /// The ground action of a successor, for preferred operators.

@@ -85,6 +85,7 @@ fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
     c.weight = a.weight;
     c.depth_bound = a.depth_bound;
     c.preferred_operators = !a.no_preferred;
+    c.alternate = !a.no_alternate;
     c.dedupe = if a.no_iso { Dedupe::Exact } else { Dedupe::Isomorphism };
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = cancel.clone();
