@@ -514,6 +514,7 @@ impl Relaxation {
             offsets.push(off);
             relaxed.push(rr);
         }
+        negation::keep_exact(&mut parts, &s);
         // Facts: the initial state's parts first.
         let mut u = init.clone();
         let mut gid: Vec<Vec<u32>> = Vec::new();

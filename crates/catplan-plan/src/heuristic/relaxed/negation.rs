@@ -11,7 +11,8 @@
 //! count the steps that clear the way (putting an item down before picking the next).
 //!
 //! Other NACs (several parts, attributes, a leg to the forbidden part itself, a map that
-//! identifies parts) are left out of the relaxation as before, which is sound.
+//! identifies parts, a fact on elements of a type some rule creates: see [`keep_exact`]) are
+//! left out of the relaxation as before, which is sound.
 
 use super::Rows;
 use catplan_core::{CSet, HomId, ObId, Part, Rule};
@@ -46,6 +47,24 @@ pub(super) fn forbidden_facts(rule: &Rule) -> Vec<Forbidden> {
             Some(Forbidden { ob, legs: legs.collect::<Option<_>>()? })
         })
         .collect()
+}
+
+/// Keeps the single-fact NACs whose facts point only at elements of types no rule creates.
+///
+/// The universe may fold several real elements that rules create into one fact, so a fact on
+/// created elements can stand for a real element on other elements than the match's; its
+/// presence would then forbid a step the real NAC allows, and the relaxation would no longer
+/// be optimistic. Elements of types no rule creates are the initial ones, one fact each.
+pub(super) fn keep_exact(parts: &mut [super::RuleParts], s: &catplan_core::Schema) {
+    let mut created = vec![false; s.n_obs()];
+    for rp in parts.iter() {
+        for &(o, _, _) in &rp.added {
+            created[o.idx()] = true;
+        }
+    }
+    for rp in parts.iter_mut() {
+        rp.forbidden.retain(|fb| fb.legs.iter().all(|&(_, c, _)| !created[c.idx()]));
+    }
 }
 
 /// What a rule's ground actions need to know to take part in negation.
