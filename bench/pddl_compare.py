@@ -22,7 +22,7 @@ Problem sets: IPC generators at growing sizes, and the Taskography problems in
 expansions / the planner's own search time, per problem, and per domain the median ratio of
 catplan's rate to the peer's on the problems both solved with the same kind of search.
 
-Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2200] [--taskography 6]
+Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2200] [--taskography 6] [--taskography-start 0]
                                      [--sets ipc,taskography] [--planners a,b,...]
                                      [--blind-on-taskography] [--out bench/PDDL_RESULTS.md]
 The whole harness stops starting new runs when the budget (seconds) is spent; the runs left
@@ -134,10 +134,11 @@ TASKOGRAPHY_SETS = ("taskographyv2tiny1", "taskographyv2tiny10scrub", "taskograp
 BLIND = ("catplan-bfs", "fd-blind")
 
 
-def taskography_problems(n):
-    """Problem i of each set in turn, so a budget cut leaves every set measured."""
+def taskography_problems(n, start=0):
+    """Problem i of each set in turn (i from `start`, n of them), so a budget cut leaves every
+    set measured."""
     problems = []
-    for i in range(n):
+    for i in range(start, start + n):
         for s in TASKOGRAPHY_SETS:
             d = os.path.join(TASKOGRAPHY, s)
             p = os.path.join(d, f"problem{i}.pddl")
@@ -335,6 +336,7 @@ def main():
     ap.add_argument("--time-limit", type=float, default=60)
     ap.add_argument("--budget", type=float, default=2200, help="seconds for the runs (set-up not counted)")
     ap.add_argument("--taskography", type=int, default=6, help="problems per Taskography set")
+    ap.add_argument("--taskography-start", type=int, default=0, help="the first Taskography problem index")
     ap.add_argument("--blind-on-taskography", action="store_true", help="also run the blind searches there")
     ap.add_argument("--sets", default="ipc,taskography")
     ap.add_argument("--planners", default=",".join(PLANNERS))
@@ -348,7 +350,7 @@ def main():
     if "ipc" in args.sets:
         problems += generate_ipc(os.path.join(work, "ipc"))
     if "taskography" in args.sets:
-        problems += taskography_problems(args.taskography)
+        problems += taskography_problems(args.taskography, args.taskography_start)
     planners = args.planners.split(",")
     results, skipped = [], []
     # The budget counts the runs, not the set-up (venv, build, generators).
