@@ -184,6 +184,13 @@ type FactTable<V> = FxHashMap<Box<[u32]>, V>;
 const MAX_FACTS: usize = 200_000;
 const MAX_ACTIONS: usize = 2_000_000;
 
+/// How many times the ground actions of the plain relaxation the relaxation with negated facts
+/// may have. The absences that negative conditions make relevant cost next to nothing on
+/// Taskography (124,703 actions become 124,705 on v3 problem 0) but ground every move of every
+/// loaf in the kitchen, whose "nothing on the loaf" makes clearing any loaf relevant (43,924
+/// actions become 1.46 M for 100 loaves); past this factor the plain relaxation is used.
+const NEGATION_GROWTH: usize = 2;
+
 /// The relaxed universe with its ground actions, and the buffers of one evaluation.
 #[derive(Debug)]
 pub(crate) struct Relaxation {
@@ -472,8 +479,31 @@ fn relaxed_rule(rule: &Rule) -> Result<(Rule, Morphism), RelaxError> {
 }
 
 impl Relaxation {
-    /// Builds the universe from the (pin-labelled) initial state.
+    /// Builds the universe from the (pin-labelled) initial state: with the negated facts of
+    /// [`negation`] where some rule has them and they grow the ground actions at most
+    /// [`NEGATION_GROWTH`]-fold, else without.
     pub(crate) fn build(problem: &Problem, init: &CSet, succ: &Successors<'_>) -> Result<Relaxation, RelaxError> {
+        let plain = Self::build_with(problem, init, succ, false, MAX_ACTIONS)?;
+        if !problem.rules.iter().any(|r| !forbidden_facts(r).is_empty()) {
+            return Ok(plain);
+        }
+        let cap = (NEGATION_GROWTH * plain.n_pre.len()).min(MAX_ACTIONS);
+        match Self::build_with(problem, init, succ, true, cap) {
+            Ok(with) if with.has_negation() => Ok(with),
+            Err(RelaxError::TooLarge { .. }) | Ok(_) => Ok(plain),
+            Err(e) => Err(e),
+        }
+    }
+
+    /// Builds the universe, with the negated facts of [`negation`] if `negation` (and the
+    /// goal relevance of their absences), and at most `max_actions` ground actions.
+    fn build_with(
+        problem: &Problem,
+        init: &CSet,
+        succ: &Successors<'_>,
+        negation: bool,
+        max_actions: usize,
+    ) -> Result<Relaxation, RelaxError> {
         let s = problem.schema.clone();
         let mut relaxed = Vec::new();
         let mut parts = Vec::new();
@@ -515,6 +545,9 @@ impl Relaxation {
             relaxed.push(rr);
         }
         negation::keep_exact(&mut parts, &s);
+        if !negation {
+            parts.iter_mut().for_each(|p| p.forbidden.clear());
+        }
         // Facts: the initial state's parts first.
         let mut u = init.clone();
         let mut gid: Vec<Vec<u32>> = Vec::new();
@@ -624,8 +657,8 @@ impl Relaxation {
                     add.push(creations[ri][kkey.as_slice()].iter().copied());
                     rule_of.push(ri as u32);
                     match_facts.push(lkey.iter().copied());
-                    if cost_of.len() > MAX_ACTIONS {
-                        return Err(RelaxError::TooLarge { what: "ground actions", cap: MAX_ACTIONS });
+                    if cost_of.len() > max_actions {
+                        return Err(RelaxError::TooLarge { what: "ground actions", cap: max_actions });
                     }
                     changed = true;
                 }
