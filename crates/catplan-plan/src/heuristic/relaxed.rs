@@ -60,7 +60,7 @@ use thiserror::Error;
 mod negation;
 mod relevance;
 
-use negation::{add_negations, forbidden_facts, Forbidden, Grounded, RuleNegation};
+use negation::{add_negations, forbidden_facts, Forbidden, Grounded};
 use relevance::relevant_bindings;
 
 /// A fact id for a state element the universe does not know (should not happen).
@@ -664,18 +664,9 @@ impl Relaxation {
                 }
             }
         }
-        let negations: Vec<RuleNegation<'_>> = parts
-            .iter()
-            .zip(&offsets)
-            .map(|(rp, off)| RuleNegation {
-                forbidden: &rp.forbidden,
-                deleted: rp.deleted.iter().map(|&(o, x)| off[o.idx()] + x as usize).collect(),
-                offsets: off,
-            })
-            .collect();
         let grounded = Grounded { u: &u, gid: &gid, rule_of: &rule_of, match_facts: &match_facts };
-        let negated = add_negations(&grounded, &negations, &mut n_facts, &mut pre, &mut add);
-        drop((negations, rule_of, match_facts));
+        let negated = add_negations(&grounded, &parts, &offsets, &mut n_facts, &mut pre, &mut add);
+        drop((rule_of, match_facts));
         if n_facts as usize > MAX_FACTS {
             return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
         }

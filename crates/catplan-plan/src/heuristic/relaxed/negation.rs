@@ -14,7 +14,7 @@
 //! identifies parts, a fact on elements of a type some rule creates: see [`keep_exact`]) are
 //! left out of the relaxation as before, which is sound.
 
-use super::Rows;
+use super::{Rows, RuleParts};
 use catplan_core::{CSet, HomId, ObId, Part, Rule};
 use rustc_hash::FxHashMap;
 
@@ -55,7 +55,7 @@ pub(super) fn forbidden_facts(rule: &Rule) -> Vec<Forbidden> {
 /// created elements can stand for a real element on other elements than the match's; its
 /// presence would then forbid a step the real NAC allows, and the relaxation would no longer
 /// be optimistic. Elements of types no rule creates are the initial ones, one fact each.
-pub(super) fn keep_exact(parts: &mut [super::RuleParts], s: &catplan_core::Schema) {
+pub(super) fn keep_exact(parts: &mut [RuleParts], s: &catplan_core::Schema) {
     let mut created = vec![false; s.n_obs()];
     for rp in parts.iter() {
         for &(o, _, _) in &rp.added {
@@ -65,16 +65,6 @@ pub(super) fn keep_exact(parts: &mut [super::RuleParts], s: &catplan_core::Schem
     for rp in parts.iter_mut() {
         rp.forbidden.retain(|fb| fb.legs.iter().all(|&(_, c, _)| !created[c.idx()]));
     }
-}
-
-/// What a rule's ground actions need to know to take part in negation.
-pub(super) struct RuleNegation<'a> {
-    /// The rule's single-fact NACs.
-    pub(super) forbidden: &'a [Forbidden],
-    /// The flat indices of the `L` parts the rule deletes.
-    pub(super) deleted: Vec<usize>,
-    /// Where each object type's parts start in a flat match.
-    pub(super) offsets: &'a [usize],
 }
 
 /// The ground actions as the relaxation built them, to be given negated facts.
@@ -94,7 +84,8 @@ pub(super) struct Grounded<'a> {
 /// those facts. Returns the pairs `(f, ¬f)`.
 pub(super) fn add_negations(
     g: &Grounded<'_>,
-    rules: &[RuleNegation<'_>],
+    parts: &[RuleParts],
+    offsets: &[Vec<usize>],
     n_facts: &mut u32,
     pre: &mut Rows,
     add: &mut Rows,
@@ -110,14 +101,14 @@ pub(super) fn add_negations(
     let n_actions = g.rule_of.len();
     let mut new_pre = Rows::new();
     for a in 0..n_actions {
-        let r = &rules[g.rule_of[a] as usize];
+        let (rp, off) = (&parts[g.rule_of[a] as usize], &offsets[g.rule_of[a] as usize]);
         let facts = g.match_facts.row(a);
-        let image = |o: ObId, x: Part| elem_of[facts[r.offsets[o.idx()] + x as usize] as usize];
+        let image = |o: ObId, x: Part| elem_of[facts[off[o.idx()] + x as usize] as usize];
         let mut row: Vec<u32> = pre.row(a).to_vec();
-        for fb in r.forbidden {
+        for fb in &rp.forbidden {
             let Some(f) = forbidden_fact(g, fb, image) else { continue };
             // A fact the match itself holds is no condition on the state: leave it out (sound).
-            let (start, end) = (r.offsets[fb.ob.idx()], r.offsets.get(fb.ob.idx() + 1).copied());
+            let (start, end) = (off[fb.ob.idx()], off.get(fb.ob.idx() + 1).copied());
             let held = facts[start..end.unwrap_or(facts.len())].contains(&f);
             if held {
                 continue;
@@ -133,9 +124,9 @@ pub(super) fn add_negations(
     }
     let mut new_add = Rows::new();
     for a in 0..n_actions {
-        let r = &rules[g.rule_of[a] as usize];
+        let (rp, off) = (&parts[g.rule_of[a] as usize], &offsets[g.rule_of[a] as usize]);
         let facts = g.match_facts.row(a);
-        let negated = r.deleted.iter().filter_map(|&i| neg_of.get(&facts[i]).copied());
+        let negated = rp.deleted.iter().filter_map(|&(o, x)| neg_of.get(&facts[off[o.idx()] + x as usize]).copied());
         new_add.push(add.row(a).iter().copied().chain(negated));
     }
     *pre = new_pre;

@@ -29,6 +29,18 @@ type Binding = Vec<(ObId, Part, Part)>;
 /// (correct, only slower).
 const MAX_TEMPLATES: usize = 10_000;
 
+/// Assigns element `e` to part `p` of type `o` (queueing it); `false` if `p` has another.
+fn assign(det: &mut [Vec<Part>], stack: &mut Vec<(ObId, Part)>, o: ObId, p: Part, e: Part) -> bool {
+    match det[o.idx()][p as usize] {
+        UNDEF => {
+            det[o.idx()][p as usize] = e;
+            stack.push((o, p));
+            true
+        }
+        v => v == e,
+    }
+}
+
 /// Extends a partial assignment of `pattern`'s parts to universe elements along the homs
 /// (`x ↦ e` forces `x.h ↦ e.h`). `None` when two paths force different elements on one part.
 fn propagate(pattern: &CSet, u: &CSet, seeds: &[(ObId, Part, Part)]) -> Option<Vec<Vec<Part>>> {
@@ -36,30 +48,16 @@ fn propagate(pattern: &CSet, u: &CSet, seeds: &[(ObId, Part, Part)]) -> Option<V
     let mut det: Vec<Vec<Part>> = s.obs().map(|o| vec![UNDEF; pattern.n_parts(o) as usize]).collect();
     let mut stack = Vec::new();
     for &(o, p, e) in seeds {
-        match det[o.idx()][p as usize] {
-            UNDEF => {
-                det[o.idx()][p as usize] = e;
-                stack.push((o, p));
-            }
-            v if v != e => return None,
-            _ => {}
+        if !assign(&mut det, &mut stack, o, p, e) {
+            return None;
         }
     }
     while let Some((o, p)) = stack.pop() {
         let e = det[o.idx()][p as usize];
         for &h in s.homs_out(o) {
-            let c = s.hom(h).codom;
             let (q, v) = (pattern.subpart(p, h), u.subpart(e, h));
-            if q == UNDEF || v == UNDEF {
-                continue;
-            }
-            match det[c.idx()][q as usize] {
-                UNDEF => {
-                    det[c.idx()][q as usize] = v;
-                    stack.push((c, q));
-                }
-                w if w != v => return None,
-                _ => {}
+            if q != UNDEF && v != UNDEF && !assign(&mut det, &mut stack, s.hom(h).codom, q, v) {
+                return None;
             }
         }
     }
