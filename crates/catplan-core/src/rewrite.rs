@@ -581,6 +581,33 @@ impl CompiledRule<'_> {
         self.plan.first_stuck_part(x, &[])
     }
 
+    /// Calls `f` with each match of `L` in `x` that meets the gluing conditions, attribute
+    /// conflicts and guards, NACs not checked (a grounder checks them per state itself, from
+    /// [`CompiledRule::for_each_nac_extension`]), until it breaks.
+    pub fn for_each_match_ignoring_nacs(
+        &self,
+        x: &CSet,
+        f: &mut dyn FnMut(&Match) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.plan.run(x, &[], None, &mut |a: &Assignment<'_>| match self.first_violation_but_nacs(x, a) {
+            None => f(&Match { morphism: a.to_morphism() }),
+            Some(_) => ControlFlow::Continue(()),
+        })
+    }
+
+    /// Calls `f` with each extension of the match `m` (of `L` in `x`) to the pattern of NAC
+    /// `index` (each map `N -> x` that agrees with `m` along the NAC's map `L -> N`), until it
+    /// breaks. A NAC forbids `m` exactly when it has an extension.
+    pub fn for_each_nac_extension(
+        &self,
+        x: &CSet,
+        m: &Match,
+        index: usize,
+        f: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.nac_run(x, &|o, p| m.at(o, p), &|t, i| m.var(t, i), index, f)
+    }
+
     fn search(
         &self,
         x: &CSet,
@@ -614,6 +641,17 @@ impl CompiledRule<'_> {
 
     /// The first reason the candidate `a` is not a valid match, if any.
     fn first_violation(&self, x: &CSet, a: &Assignment<'_>) -> Option<Violation> {
+        if let Some(v) = self.first_violation_but_nacs(x, a) {
+            return Some(v);
+        }
+        let (get, var) = (|o, p| a.get(o, p), |t, i| a.var(t, i).cloned());
+        (0..self.nacs.len())
+            .find(|&index| self.nac_run(x, &get, &var, index, &mut |_| ControlFlow::Break(())).is_break())
+            .map(|index| Violation::Nac { index })
+    }
+
+    /// The first reason other than a NAC that the candidate `a` is not a valid match, if any.
+    fn first_violation_but_nacs(&self, x: &CSet, a: &Assignment<'_>) -> Option<Violation> {
         let rule = self.rule;
         let mut found = None;
         let _ = rule.check_gluing(x, &|o, p| a.get(o, p), &mut |v| {
@@ -627,29 +665,29 @@ impl CompiledRule<'_> {
         if let Some(v) = self.may_conflict.then(|| rule.attr_conflict(&|o, p| a.get(o, p), &var)).flatten() {
             return Some(v);
         }
-        if let Some(index) = rule.guards.iter().position(|g| !g.holds(&var)) {
-            return Some(Violation::Guard { index });
-        }
-        for (index, nac) in self.nacs.iter().enumerate() {
-            if self.nac_holds(x, a, index, nac) {
-                return Some(Violation::Nac { index });
-            }
-        }
-        None
+        rule.guards.iter().position(|g| !g.holds(&var)).map(|index| Violation::Guard { index })
     }
 
-    /// Whether the candidate extends monically to the NAC's pattern.
-    fn nac_holds(&self, x: &CSet, a: &Assignment<'_>, index: usize, nac: &NacPlan) -> bool {
-        let map = &self.rule.nacs[index].map;
+    /// Runs NAC `index`'s search from a candidate match (`get` its part images, `var` its
+    /// variable bindings), calling `f` with each extension.
+    fn nac_run(
+        &self,
+        x: &CSet,
+        get: &dyn Fn(ObId, Part) -> Part,
+        var: &dyn Fn(AttrTypeId, u32) -> Option<Value>,
+        index: usize,
+        f: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        let (nac, map) = (&self.nacs[index], &self.rule.nacs[index].map);
         // The image of each bound N part: the match's image of any L part sent there; L parts
         // sent to one N part must agree, or the NAC cannot apply.
         let mut values = Vec::with_capacity(nac.bound.len());
         for &(o, y) in &nac.bound {
             let mut img = UNDEF;
             for xl in self.rule.lhs.parts(o).filter(|&xl| map.at(o, xl) == y) {
-                let v = a.get(o, xl);
+                let v = get(o, xl);
                 if img != UNDEF && img != v {
-                    return false;
+                    return ControlFlow::Continue(());
                 }
                 img = v;
             }
@@ -658,9 +696,8 @@ impl CompiledRule<'_> {
         let mut vars = Vec::with_capacity(nac.bound_vars.len());
         for &(t, j) in &nac.bound_vars {
             let src = map.var_components[t.idx()].iter().position(|v| *v == Value::Var(j));
-            let v = src.and_then(|i| a.var(t, i as u32).cloned()).unwrap_or(Value::Var(u32::MAX));
-            vars.push(v);
+            vars.push(src.and_then(|i| var(t, i as u32)).unwrap_or(Value::Var(u32::MAX)));
         }
-        nac.plan.run_with_vars(x, &values, &vars, None, &mut |_| ControlFlow::Break(())).is_break()
+        nac.plan.run_with_vars(x, &values, &vars, None, f)
     }
 }

@@ -106,8 +106,41 @@ impl GoalChecker {
         self.atoms.iter().filter(|p| p.run(x, &[], None, &mut |_| ControlFlow::Break(())).is_continue()).count()
     }
 
+    /// Calls `f` with each match of the goal pattern in `x` (forbidden patterns not checked)
+    /// and, through `forbidden`, each extension of it to the forbidden patterns (with the
+    /// pattern's index); a grounder
+    /// turns these into the fact sets that must and must not hold.
+    pub(crate) fn for_each_instance(
+        &self,
+        x: &CSet,
+        f: &mut dyn FnMut(&Assignment<'_>, &mut dyn FnMut(&mut dyn FnMut(usize, &Assignment<'_>))) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.plan.run(x, &[], None, &mut |a| {
+            let mut forbidden = |g: &mut dyn FnMut(usize, &Assignment<'_>)| {
+                for (i, fp) in self.forbids.iter().enumerate() {
+                    let _ = self.for_each_extension(x, a, fp, &mut |b| {
+                        g(i, b);
+                        ControlFlow::Continue(())
+                    });
+                }
+            };
+            f(a, &mut forbidden)
+        })
+    }
+
     /// Whether the candidate goal match extends to the forbidden pattern.
     fn extends(&self, x: &CSet, a: &Assignment<'_>, f: &ForbidPlan) -> bool {
+        self.for_each_extension(x, a, f, &mut |_| ControlFlow::Break(())).is_break()
+    }
+
+    /// Calls `g` with each extension of the candidate goal match to the forbidden pattern.
+    fn for_each_extension(
+        &self,
+        x: &CSet,
+        a: &Assignment<'_>,
+        f: &ForbidPlan,
+        g: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
         let pattern = &self.goal.pattern;
         let mut values = Vec::with_capacity(f.bound.len());
         for &(o, y) in &f.bound {
@@ -115,7 +148,7 @@ impl GoalChecker {
             for g in pattern.parts(o).filter(|&g| f.map.at(o, g) == y) {
                 let v = a.get(o, g);
                 if img != UNDEF && img != v {
-                    return false;
+                    return ControlFlow::Continue(());
                 }
                 img = v;
             }
@@ -129,7 +162,7 @@ impl GoalChecker {
                 src.and_then(|i| a.var(t, i as u32).cloned()).unwrap_or(Value::Var(u32::MAX))
             })
             .collect();
-        f.plan.run_with_vars(x, &values, &vars, None, &mut |_| ControlFlow::Break(())).is_break()
+        f.plan.run_with_vars(x, &values, &vars, None, g)
     }
 }
 

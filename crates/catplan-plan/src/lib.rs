@@ -59,11 +59,13 @@
 
 pub mod builder;
 pub mod goal;
+pub mod ground;
 pub mod heuristic;
 pub mod limits;
 pub mod plan;
 pub mod problem;
 mod replay;
+mod rows;
 pub mod search;
 pub mod stats;
 pub mod store;

@@ -40,4 +40,8 @@ pub struct Stats {
     pub max_depth: u32,
     /// Facts and ground actions of the delete relaxation (relaxed-plan heuristics only).
     pub relaxed_size: Option<(usize, usize)>,
+    /// Ground actions, when the search ran on the problem's ground form (states as bit sets
+    /// of facts; see [`SearchConfig::ground`](crate::SearchConfig::ground)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ground_actions: Option<u64>,
 }

@@ -57,6 +57,8 @@ use std::ops::ControlFlow;
 use std::sync::Arc;
 use thiserror::Error;
 
+pub(crate) use crate::rows::Rows;
+
 mod negation;
 mod relevance;
 
@@ -104,57 +106,6 @@ pub(crate) enum RelaxedKind {
     Max,
     Add,
     Ff,
-}
-
-/// Rows of `u32`s stored flat (compressed sparse rows): row `i` is
-/// `items[start[i]..start[i + 1]]`.
-#[derive(Clone, Debug)]
-struct Rows {
-    start: Vec<u32>,
-    items: Vec<u32>,
-}
-
-impl Rows {
-    /// No rows.
-    fn new() -> Rows {
-        Rows { start: vec![0], items: Vec::new() }
-    }
-
-    /// Appends a row.
-    fn push(&mut self, row: impl IntoIterator<Item = u32>) {
-        self.items.extend(row);
-        self.start.push(self.items.len() as u32);
-    }
-
-    /// Row `i`.
-    fn row(&self, i: usize) -> &[u32] {
-        &self.items[self.start[i] as usize..self.start[i + 1] as usize]
-    }
-
-    /// The length of each row.
-    fn lens(&self) -> Vec<u32> {
-        self.start.windows(2).map(|w| w[1] - w[0]).collect()
-    }
-
-    /// The transpose: row `j` lists, in increasing order, the rows `i` that hold `j`.
-    fn transpose(&self, n: usize) -> Rows {
-        let mut start = vec![0u32; n + 1];
-        for &j in &self.items {
-            start[j as usize + 1] += 1;
-        }
-        for j in 0..n {
-            start[j + 1] += start[j];
-        }
-        let mut next = start.clone();
-        let mut items = vec![0u32; self.items.len()];
-        for i in 0..self.start.len() - 1 {
-            for &j in self.row(i) {
-                items[next[j as usize] as usize] = i as u32;
-                next[j as usize] += 1;
-            }
-        }
-        Rows { start, items }
-    }
 }
 
 /// Per rule: what the relaxation needs to know of its shape.

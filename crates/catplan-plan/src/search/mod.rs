@@ -110,6 +110,11 @@ pub struct SearchConfig {
     pub alternate: bool,
     /// How states are identified (default: up to isomorphism).
     pub dedupe: Dedupe,
+    /// Run breadth-first search on the problem's ground form where it has one (rules that
+    /// only add and delete facts about elements that never change, as PDDL's do; see
+    /// [`crate::ground`]): states become bit sets of facts and a duplicate one hash lookup.
+    /// Same states, same plans; default on.
+    pub ground: bool,
     /// Resource limits.
     pub limits: Limits,
     /// Call the progress callback every this many expansions (0: never).
@@ -126,6 +131,7 @@ impl Default for SearchConfig {
             preferred_operators: true,
             alternate: true,
             dedupe: Dedupe::Isomorphism,
+            ground: true,
             limits: Limits::default(),
             progress_every: 1000,
         }
@@ -233,6 +239,13 @@ pub fn plan_with_progress(
     problem.check()?;
     if config.algorithm == Algorithm::Dfs {
         return dfs::search(problem, config, progress);
+    }
+    if config.ground && config.algorithm == Algorithm::Bfs && config.dedupe == Dedupe::Isomorphism {
+        let budget = Budget::new(&config.limits);
+        let init = keep_labels(&problem.init, &problem.identifying_labels());
+        if let Ok(task) = crate::ground::GroundTask::new(problem, &init) {
+            return crate::ground::bfs(problem, config, &task, budget, progress);
+        }
     }
     let heuristic = match config.algorithm {
         Algorithm::Bfs | Algorithm::Ucs => HeuristicKind::Blind,

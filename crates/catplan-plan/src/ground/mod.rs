@@ -1,0 +1,447 @@
+//! The ground form of a problem whose rules only add and delete facts about elements that
+//! never change — PDDL's shape, where a search on C-sets pays for generality it does not use.
+//!
+//! # When it applies
+//! A *fact type* is an object type that nothing points at, that carries no attributes, and
+//! whose parts are identified by all their morphisms together (declared `unique` on all of
+//! them): a relation such as `On(above, below)`. Every other type is part of the *frame*. The
+//! ground form exists when no rule creates, deletes or changes a frame element (its `L`, `K`
+//! and `R` have the same frame parts), no rule has guards or attribute updates, the schema
+//! has no attributes, and the frame of the initial state has no symmetry that keeps the labels
+//! which identify states (its colour refinement is discrete). Then every reachable state is
+//! the fixed frame plus a set of facts, two states are isomorphic exactly when their fact sets
+//! are equal, and a state is a bit set.
+//!
+//! # Grounding
+//! The *universe* is the initial state with every fact some sequence of rule applications
+//! could add (each rule matched, ignoring deletions and negative conditions, until no new fact
+//! appears): the relaxed reachability of Fast Downward's translator, done by the core's match
+//! search. Each match of a rule in the universe that meets the gluing conditions is a ground
+//! action: the facts of its `L` are its preconditions, those `K` leaves out its deletions,
+//! those `R` adds its additions. A match in a reachable state is a match in the universe
+//! whose facts hold, so the ground actions applicable in a state are exactly the rule's
+//! matches there. Each NAC becomes the fact sets of its extensions in the universe (the match
+//! is forbidden where one of them holds entirely); the goal becomes the fact sets of its
+//! matches, each with the fact sets of its forbidden extensions. Facts true initially that no
+//! action deletes are left out of all of these (they always hold).
+//!
+//! Plans are replayed on C-sets from the labelled initial state, so their steps and bindings
+//! are those of the general search.
+
+mod search;
+mod table;
+
+pub(crate) use search::bfs;
+
+use crate::goal::GoalChecker;
+use crate::problem::Problem;
+use crate::rows::Rows;
+use crate::successor::Successors;
+use catplan_core::iso::colours;
+use catplan_core::{CSet, CompiledRule, HomId, ObId, Part, Rule};
+use rustc_hash::FxHashSet;
+use std::ops::ControlFlow;
+
+/// Caps on the ground form; past them the search runs on C-sets.
+const MAX_ACTIONS: usize = 1_000_000;
+const MAX_FACTS: usize = 1 << 22;
+/// The facts all negative conditions' instances may hold together.
+const MAX_CONDITION_FACTS: usize = 20_000_000;
+
+/// A problem in ground form: fluent facts numbered `0..n_fluents` (a state is a bit set of
+/// them), ground actions with their preconditions, deletions, additions and forbidden fact
+/// sets, and the goal's instances.
+#[derive(Debug)]
+pub(crate) struct GroundTask {
+    /// The facts that some action deletes or that do not hold initially.
+    pub(crate) n_fluents: usize,
+    /// The initial state.
+    pub(crate) init: Vec<u64>,
+    /// Per action: the fluents it needs.
+    pub(crate) pre: Rows,
+    /// Per action: the fluents it deletes.
+    pub(crate) del: Rows,
+    /// Per action: the fluents it adds (applied after the deletions, as in STRIPS).
+    pub(crate) add: Rows,
+    /// Per action: its forbidden fact sets (rows of `forbidden`).
+    pub(crate) nacs: Rows,
+    /// Fact sets that a negative condition or a forbidden goal pattern rules out when all hold.
+    pub(crate) forbidden: Rows,
+    /// Per fluent: the actions whose first tested precondition it is.
+    pub(crate) by_pivot: Rows,
+    /// The actions without fluent preconditions.
+    pub(crate) free: Vec<u32>,
+    /// Per goal instance: the fluents it needs.
+    pub(crate) goal_need: Rows,
+    /// Per goal instance: its forbidden fact sets (rows of `forbidden`).
+    pub(crate) goal_forbid: Rows,
+    /// Per action: its rule.
+    pub(crate) rule_of: Vec<u32>,
+    /// Per action: its match in the universe, flattened ([`Successors::flatten`]).
+    pub(crate) images: Vec<Box<[Part]>>,
+    /// Per object type: whether it is a fact type, and its legs.
+    pub(crate) legs: Vec<Option<Vec<HomId>>>,
+}
+
+/// The universe being grown: a C-set, and a number for each of its facts.
+struct Universe {
+    u: CSet,
+    legs: Vec<Option<Vec<HomId>>>,
+    /// Per fact type, per part: its fact number.
+    ids: Vec<Vec<u32>>,
+    n_facts: usize,
+}
+
+impl Universe {
+    /// The fact number of a part of a fact type.
+    fn fact(&self, o: ObId, p: Part) -> u32 {
+        self.ids[o.idx()][p as usize]
+    }
+
+    /// The fact of type `o` on these leg targets, added if missing.
+    fn find_or_add(&mut self, o: ObId, targets: &[Part]) -> u32 {
+        let legs = self.legs[o.idx()].as_ref().expect("a fact type");
+        if let Some(p) = find_fact(&self.u, legs, targets) {
+            return self.fact(o, p);
+        }
+        let p = self.u.add_part(o);
+        for (&h, &t) in legs.iter().zip(targets) {
+            self.u.set_subpart(p, h, t);
+        }
+        self.ids[o.idx()].push(self.n_facts as u32);
+        self.n_facts += 1;
+        self.n_facts as u32 - 1
+    }
+}
+
+/// The part of a fact type (legs `legs`) pointing at `targets` in `x`, if any.
+pub(crate) fn find_fact(x: &CSet, legs: &[HomId], targets: &[Part]) -> Option<Part> {
+    let (&first, rest) = legs.split_first()?;
+    x.incident(targets[0], first)
+        .iter()
+        .copied()
+        .find(|&p| rest.iter().zip(&targets[1..]).all(|(&h, &t)| x.subpart(p, h) == t))
+}
+
+/// Per object type: its legs if it is a fact type (nothing points at it, no attributes,
+/// `unique` on all its morphisms).
+fn fact_types(x: &CSet) -> Vec<Option<Vec<HomId>>> {
+    let s = x.schema();
+    s.obs()
+        .map(|o| {
+            let out = s.homs_out(o);
+            let unique_on_all = s.uniques().iter().any(|u| {
+                u.ob == o && u.homs.len() == out.len() && out.iter().all(|h| u.homs.contains(h))
+            });
+            let fact = !out.is_empty() && s.homs_in(o).is_empty() && s.attrs_of(o).is_empty() && unique_on_all;
+            fact.then(|| out.to_vec())
+        })
+        .collect()
+}
+
+/// Why a rule keeps the problem out of ground form, if it does.
+fn rule_obstacle(rule: &Rule, legs: &[Option<Vec<HomId>>]) -> Option<&'static str> {
+    let s = rule.lhs.schema();
+    let frame_changes =
+        s.obs().filter(|o| legs[o.idx()].is_none()).any(|o| {
+            rule.lhs.n_parts(o) != rule.glue.n_parts(o) || rule.rhs.n_parts(o) != rule.glue.n_parts(o)
+        });
+    if frame_changes {
+        Some("a rule creates or deletes elements other than facts")
+    } else if !rule.guards.is_empty() || !rule.updates.is_empty() {
+        Some("a rule has guards or attribute updates")
+    } else if !rule.r.is_monic() {
+        Some("a rule merges kept elements")
+    } else {
+        None
+    }
+}
+
+/// Whether no symmetry of the initial state's frame keeps its labels: its colour refinement
+/// tells every frame part apart.
+fn frame_is_rigid(init: &CSet, legs: &[Option<Vec<HomId>>]) -> bool {
+    let s = init.schema().clone();
+    let mut frame = CSet::new(s.clone());
+    let is_frame = |o: ObId| legs[o.idx()].is_none();
+    for o in s.obs().filter(|&o| is_frame(o)) {
+        for p in init.parts(o) {
+            let q = frame.add_part(o);
+            frame.set_label(o, q, init.label_arc(o, p).cloned());
+        }
+    }
+    for h in s.homs().filter(|&h| is_frame(s.hom(h).dom)) {
+        for p in init.parts(s.hom(h).dom) {
+            frame.set_subpart(p, h, init.subpart(p, h));
+        }
+    }
+    colours(&frame, true).iter().all(|c| {
+        let mut sorted = c.clone();
+        sorted.sort_unstable();
+        sorted.windows(2).all(|w| w[0] != w[1])
+    })
+}
+
+/// Per rule, per fact `R` adds: its type and, per leg, the `L` part its target is kept from.
+type Creations = Vec<Vec<(ObId, Vec<(ObId, Part)>)>>;
+
+fn creations(rules: &[Rule], legs: &[Option<Vec<HomId>>]) -> Creations {
+    rules
+        .iter()
+        .map(|r| {
+            let s = r.lhs.schema();
+            let mut out = Vec::new();
+            for o in s.obs() {
+                let Some(hs) = &legs[o.idx()] else { continue };
+                for p in r.rhs.parts(o).filter(|&p| r.glue.parts(o).all(|k| r.r.at(o, k) != p)) {
+                    let kept_from = |h: &HomId| {
+                        let (c, y) = (s.hom(*h).codom, r.rhs.subpart(p, *h));
+                        let k = r.glue.parts(c).find(|&k| r.r.at(c, k) == y).expect("frame parts are kept");
+                        (c, r.l.at(c, k))
+                    };
+                    out.push((o, hs.iter().map(kept_from).collect()));
+                }
+            }
+            out
+        })
+        .collect()
+}
+
+/// A ground action before its facts are split into fluent and static ones.
+struct RawAction {
+    rule: u32,
+    images: Box<[Part]>,
+    pre: Vec<u32>,
+    del: Vec<u32>,
+    add: Vec<u32>,
+}
+
+impl GroundTask {
+    /// The ground form of `problem` from its initial state `init` labelled as states are
+    /// identified, or why it has none.
+    pub(crate) fn new(problem: &Problem, init: &CSet) -> Result<GroundTask, &'static str> {
+        let s = problem.schema.clone();
+        if s.attrs().next().is_some() {
+            return Err("the schema has attributes");
+        }
+        let legs = fact_types(init);
+        if let Some(why) = problem.rules.iter().find_map(|r| rule_obstacle(r, &legs)) {
+            return Err(why);
+        }
+        if !frame_is_rigid(init, &legs) {
+            return Err("the frame has interchangeable elements");
+        }
+        let mut uni = Universe { u: init.clone(), legs: legs.clone(), ids: Vec::new(), n_facts: 0 };
+        for o in s.obs() {
+            let n = if legs[o.idx()].is_some() { init.n_parts(o) as usize } else { 0 };
+            uni.ids.push((uni.n_facts as u32..(uni.n_facts + n) as u32).collect());
+            uni.n_facts += n;
+        }
+        let n_init = uni.n_facts;
+        let succ = Successors::new(&problem.rules);
+        let compiled: Vec<CompiledRule<'_>> = problem.rules.iter().map(Rule::compile).collect();
+        let creations = creations(&problem.rules, &legs);
+        let raw = reach(&mut uni, &succ, &compiled, &creations)?;
+        let mut deleted = vec![false; uni.n_facts];
+        raw.iter().flat_map(|a| &a.del).for_each(|&f| deleted[f as usize] = true);
+        // Fluent numbers; static facts (true initially, never deleted) get none.
+        let mut fluent = vec![u32::MAX; uni.n_facts];
+        let mut n_fluents = 0u32;
+        for (f, slot) in fluent.iter_mut().enumerate() {
+            if f >= n_init || deleted[f] {
+                *slot = n_fluents;
+                n_fluents += 1;
+            }
+        }
+        let mut task = GroundTask {
+            n_fluents: n_fluents as usize,
+            init: vec![0; (n_fluents as usize).div_ceil(64)],
+            pre: Rows::new(),
+            del: Rows::new(),
+            add: Rows::new(),
+            nacs: Rows::new(),
+            forbidden: Rows::new(),
+            by_pivot: Rows::new(),
+            free: Vec::new(),
+            goal_need: Rows::new(),
+            goal_forbid: Rows::new(),
+            rule_of: Vec::new(),
+            images: Vec::new(),
+            legs,
+        };
+        for f in 0..n_init {
+            if fluent[f] != u32::MAX {
+                set_bit(&mut task.init, fluent[f]);
+            }
+        }
+        let fluents = |facts: &[u32]| -> Vec<u32> {
+            let mut v: Vec<u32> =
+                facts.iter().map(|&f| fluent[f as usize]).filter(|&f| f != u32::MAX).collect();
+            v.sort_unstable();
+            v.dedup();
+            v
+        };
+        let mut condition_facts = 0usize;
+        for a in raw {
+            let m = succ.unflatten(a.rule as usize, &a.images, &uni.u);
+            let c = &compiled[a.rule as usize];
+            let mut sets = Vec::new();
+            for index in 0..problem.rules[a.rule as usize].nacs.len() {
+                let _ = c.for_each_nac_extension(&uni.u, &m, index, &mut |e| {
+                    let n = &problem.rules[a.rule as usize].nacs[index].n;
+                    sets.push(fluents(&facts_of(&uni, n, &|o, p| e.get(o, p))));
+                    ControlFlow::Continue(())
+                });
+            }
+            if sets.iter().any(Vec::is_empty) {
+                continue; // a negative condition that always holds: never applicable
+            }
+            condition_facts += sets.iter().map(Vec::len).sum::<usize>();
+            if condition_facts > MAX_CONDITION_FACTS {
+                return Err("the negative conditions have too many ground instances");
+            }
+            let first = task.forbidden.len() as u32;
+            sets.iter().for_each(|set| task.forbidden.push(set.iter().copied()));
+            task.nacs.push(first..task.forbidden.len() as u32);
+            task.pre.push(fluents(&a.pre));
+            task.del.push(fluents(&a.del));
+            task.add.push(fluents(&a.add));
+            task.rule_of.push(a.rule);
+            task.images.push(a.images);
+        }
+        task.ground_goal(problem, &uni, &fluents);
+        task.index_pivots();
+        Ok(task)
+    }
+
+    /// The goal's instances: each match of the goal pattern in the universe, as the fluents it
+    /// needs and the fact sets its forbidden extensions would hold.
+    fn ground_goal(&mut self, problem: &Problem, uni: &Universe, fluents: &dyn Fn(&[u32]) -> Vec<u32>) {
+        let goal = GoalChecker::new(&problem.goal);
+        let (pattern, forbids) = (&problem.goal.pattern, &problem.goal.forbid);
+        let _ = goal.for_each_instance(&uni.u, &mut |a, forbidden| {
+            let need = fluents(&facts_of(uni, pattern, &|o, p| a.get(o, p)));
+            let mut sets: Vec<Vec<u32>> = Vec::new();
+            forbidden(&mut |fi, b| sets.push(fluents(&facts_of(uni, &forbids[fi].pattern, &|o, p| b.get(o, p)))));
+            if !sets.iter().any(Vec::is_empty) {
+                let first = self.forbidden.len() as u32;
+                sets.iter().for_each(|set| self.forbidden.push(set.iter().copied()));
+                self.goal_forbid.push(first..self.forbidden.len() as u32);
+                self.goal_need.push(need);
+            }
+            ControlFlow::Continue(())
+        });
+    }
+
+    /// Files each action under its rarest-so-far precondition, so that a state's applicable
+    /// actions are found from the fluents it holds.
+    fn index_pivots(&mut self) {
+        let mut load = vec![0u32; self.n_fluents];
+        let mut pivot = Rows::new();
+        for a in 0..self.pre.len() {
+            match self.pre.row(a).iter().copied().min_by_key(|&f| load[f as usize]) {
+                Some(f) => {
+                    load[f as usize] += 1;
+                    pivot.push([f]);
+                }
+                None => {
+                    self.free.push(a as u32);
+                    pivot.push(std::iter::empty());
+                }
+            }
+        }
+        self.by_pivot = pivot.transpose(self.n_fluents);
+    }
+
+    /// The number of ground actions.
+    pub(crate) fn n_actions(&self) -> usize {
+        self.rule_of.len()
+    }
+}
+
+/// The universe fact numbers of the fact-type parts of `pattern` under a map into it.
+fn facts_of(uni: &Universe, pattern: &CSet, at: &dyn Fn(ObId, Part) -> Part) -> Vec<u32> {
+    let s = pattern.schema();
+    s.obs()
+        .filter(|o| uni.legs[o.idx()].is_some())
+        .flat_map(|o| pattern.parts(o).map(move |p| uni.fact(o, at(o, p))))
+        .collect()
+}
+
+/// Grows the universe to the relaxed fixpoint and returns every ground action found in it.
+fn reach(
+    uni: &mut Universe,
+    succ: &Successors<'_>,
+    compiled: &[CompiledRule<'_>],
+    creations: &Creations,
+) -> Result<Vec<RawAction>, &'static str> {
+    let mut seen: FxHashSet<(u32, Box<[Part]>)> = FxHashSet::default();
+    let mut found: Vec<(u32, Box<[Part]>)> = Vec::new();
+    loop {
+        let before = uni.n_facts;
+        for (i, c) in compiled.iter().enumerate() {
+            let start = found.len();
+            let flow = c.for_each_match_ignoring_nacs(&uni.u, &mut |m| {
+                let key = (i as u32, succ.flatten(i, m));
+                if seen.insert(key.clone()) {
+                    found.push(key);
+                }
+                if found.len() > MAX_ACTIONS {
+                    ControlFlow::Break(())
+                } else {
+                    ControlFlow::Continue(())
+                }
+            });
+            if flow.is_break() {
+                return Err("more ground actions than the cap");
+            }
+            for (_, images) in &found[start..] {
+                for (o, kept) in &creations[i] {
+                    let targets: Vec<Part> = kept.iter().map(|&(c, x)| succ.image(i, images, c, x)).collect();
+                    uni.find_or_add(*o, &targets);
+                }
+            }
+            if uni.n_facts > MAX_FACTS {
+                return Err("more ground facts than the cap");
+            }
+        }
+        if uni.n_facts == before {
+            break;
+        }
+    }
+    let rules = succ.rules();
+    Ok(found
+        .into_iter()
+        .map(|(rule, images)| {
+            let (r, i) = (&rules[rule as usize], rule as usize);
+            let s = r.lhs.schema();
+            let (mut pre, mut del) = (Vec::new(), Vec::new());
+            for o in s.obs().filter(|o| uni.legs[o.idx()].is_some()) {
+                for x in r.lhs.parts(o) {
+                    let f = uni.fact(o, succ.image(i, &images, o, x));
+                    pre.push(f);
+                    if !r.is_kept(o, x) {
+                        del.push(f);
+                    }
+                }
+            }
+            let add = creations[i]
+                .iter()
+                .map(|(o, kept)| {
+                    let targets: Vec<Part> = kept.iter().map(|&(c, x)| succ.image(i, &images, c, x)).collect();
+                    uni.find_or_add(*o, &targets)
+                })
+                .collect();
+            RawAction { rule, images, pre, del, add }
+        })
+        .collect())
+}
+
+/// Sets bit `i`.
+pub(crate) fn set_bit(bits: &mut [u64], i: u32) {
+    bits[(i / 64) as usize] |= 1 << (i % 64);
+}
+
+/// Whether bit `i` is set.
+pub(crate) fn has_bit(bits: &[u64], i: u32) -> bool {
+    bits[(i / 64) as usize] >> (i % 64) & 1 == 1
+}
