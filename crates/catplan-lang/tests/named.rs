@@ -23,8 +23,12 @@ fn decl<'a>(loaded: &'a Loaded, name: &str) -> &'a ProblemDecl {
 }
 
 fn search(loaded: &Loaded, problem: &str, algorithm: Algorithm) -> SearchResult {
+    search_with(loaded, problem, &SearchConfig::new(algorithm, HeuristicKind::Blind))
+}
+
+fn search_with(loaded: &Loaded, problem: &str, config: &SearchConfig) -> SearchResult {
     let p = to_plan_problem(&loaded.module, decl(loaded, problem)).expect("a plannable problem");
-    plan(&p, &SearchConfig::new(algorithm, HeuristicKind::Blind)).expect("the search runs")
+    plan(&p, config).expect("the search runs")
 }
 
 #[test]
@@ -75,7 +79,16 @@ fn named_loaves_are_no_longer_one_state_and_plans_cost_the_same() {
         let named = search(&loaded, "everything_named", algorithm);
         assert_eq!((plain.status, named.status), (Status::Unsolvable, Status::Unsolvable));
         assert_eq!((plain.stats.stored, named.stats.stored), (4, 8), "{algorithm:?}");
-        assert!(named.stats.iso_duplicates > 0, "the toasts are anonymous: {:?}", named.stats);
+        assert!(named.stats.duplicates > 0, "{:?}", named.stats);
+        // On C-sets the toasts' ids differ between the orders, so they meet up to isomorphism;
+        // breadth-first search on the ground form (named loaves: no symmetry left) compares
+        // fact sets and finds the same 8 states.
+        let config = SearchConfig { ground: false, ..SearchConfig::new(algorithm, HeuristicKind::Blind) };
+        let on_csets = search_with(&loaded, "everything_named", &config);
+        assert_eq!(on_csets.stats.stored, 8);
+        assert!(on_csets.stats.iso_duplicates > 0, "the toasts are anonymous: {:?}", on_csets.stats);
+        assert_eq!(named.stats.ground_actions.is_some(), algorithm == Algorithm::Bfs, "{algorithm:?}");
+        assert_eq!(plain.stats.ground_actions, None, "the unnamed loaves are interchangeable");
     }
     // Two toasted loaves, whichever: the same optimal cost, more states stored when named.
     for algorithm in [Algorithm::Bfs, Algorithm::Ucs, Algorithm::Astar] {

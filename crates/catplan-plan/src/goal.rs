@@ -26,6 +26,10 @@ pub(crate) fn with_pin_labels(pattern: &CSet, pins: &[Pin]) -> CSet {
     p
 }
 
+/// Calls its argument with each extension of one goal match to a forbidden pattern (the
+/// pattern's index, the extension).
+pub(crate) type Extensions<'a> = dyn FnMut(&mut dyn FnMut(usize, &Assignment<'_>)) + 'a;
+
 /// A forbidden extension, compiled with the goal's parts fixed.
 #[derive(Clone, Debug)]
 struct ForbidPlan {
@@ -113,7 +117,7 @@ impl GoalChecker {
     pub(crate) fn for_each_instance(
         &self,
         x: &CSet,
-        f: &mut dyn FnMut(&Assignment<'_>, &mut dyn FnMut(&mut dyn FnMut(usize, &Assignment<'_>))) -> ControlFlow<()>,
+        f: &mut dyn FnMut(&Assignment<'_>, &mut Extensions<'_>) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         self.plan.run(x, &[], None, &mut |a| {
             let mut forbidden = |g: &mut dyn FnMut(usize, &Assignment<'_>)| {

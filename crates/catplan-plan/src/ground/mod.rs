@@ -6,8 +6,8 @@
 //! whose parts are identified by all their morphisms together (declared `unique` on all of
 //! them): a relation such as `On(above, below)`. Every other type is part of the *frame*. The
 //! ground form exists when no rule creates, deletes or changes a frame element (its `L`, `K`
-//! and `R` have the same frame parts), no rule has guards or attribute updates, the schema
-//! has no attributes, and the frame of the initial state has no symmetry that keeps the labels
+//! and `R` have the same frame parts and it gives no attribute a new value), no rule has
+//! guards or attribute updates, and the frame of the initial state has no symmetry that keeps the labels
 //! which identify states (its colour refinement is discrete). Then every reachable state is
 //! the fixed frame plus a set of facts, two states are isomorphic exactly when their fact sets
 //! are equal, and a state is a bit set.
@@ -35,6 +35,7 @@ pub(crate) use search::bfs;
 
 use crate::goal::GoalChecker;
 use crate::problem::Problem;
+use crate::replay::keep_labels;
 use crate::rows::Rows;
 use crate::successor::Successors;
 use catplan_core::iso::colours;
@@ -47,6 +48,13 @@ const MAX_ACTIONS: usize = 1_000_000;
 const MAX_FACTS: usize = 1 << 22;
 /// The facts all negative conditions' instances may hold together.
 const MAX_CONDITION_FACTS: usize = 20_000_000;
+
+/// Why `problem` has no ground form (breadth-first search then runs on C-sets), or `None`
+/// when it has one.
+pub fn obstacle(problem: &Problem) -> Option<&'static str> {
+    let init = keep_labels(&problem.init, &problem.identifying_labels());
+    GroundTask::new(problem, &init).err()
+}
 
 /// A problem in ground form: fluent facts numbered `0..n_fluents` (a state is a bit set of
 /// them), ground actions with their preconditions, deletions, additions and forbidden fact
@@ -130,9 +138,10 @@ fn fact_types(x: &CSet) -> Vec<Option<Vec<HomId>>> {
     s.obs()
         .map(|o| {
             let out = s.homs_out(o);
-            let unique_on_all = s.uniques().iter().any(|u| {
-                u.ob == o && u.homs.len() == out.len() && out.iter().all(|h| u.homs.contains(h))
-            });
+            let unique_on_all = s
+                .uniques()
+                .iter()
+                .any(|u| u.ob == o && u.homs.len() == out.len() && out.iter().all(|h| u.homs.contains(h)));
             let fact = !out.is_empty() && s.homs_in(o).is_empty() && s.attrs_of(o).is_empty() && unique_on_all;
             fact.then(|| out.to_vec())
         })
@@ -142,19 +151,28 @@ fn fact_types(x: &CSet) -> Vec<Option<Vec<HomId>>> {
 /// Why a rule keeps the problem out of ground form, if it does.
 fn rule_obstacle(rule: &Rule, legs: &[Option<Vec<HomId>>]) -> Option<&'static str> {
     let s = rule.lhs.schema();
-    let frame_changes =
-        s.obs().filter(|o| legs[o.idx()].is_none()).any(|o| {
-            rule.lhs.n_parts(o) != rule.glue.n_parts(o) || rule.rhs.n_parts(o) != rule.glue.n_parts(o)
-        });
+    let frame_changes = s
+        .obs()
+        .filter(|o| legs[o.idx()].is_none())
+        .any(|o| rule.lhs.n_parts(o) != rule.glue.n_parts(o) || rule.rhs.n_parts(o) != rule.glue.n_parts(o));
     if frame_changes {
         Some("a rule creates or deletes elements other than facts")
     } else if !rule.guards.is_empty() || !rule.updates.is_empty() {
         Some("a rule has guards or attribute updates")
     } else if !rule.r.is_monic() {
         Some("a rule merges kept elements")
+    } else if changes_attributes(rule) {
+        Some("a rule changes attribute values")
     } else {
         None
     }
+}
+
+/// Whether a rule gives a kept attribute variable a value (AlgebraicRewriting's overwrite) other
+/// than the one it matched; facts carry no attributes, so only frame values could change.
+fn changes_attributes(rule: &Rule) -> bool {
+    let (l, r) = (&rule.l.var_components, &rule.r.var_components);
+    l.iter().zip(r).any(|(lv, rv)| lv.iter().zip(rv).any(|(a, b)| !b.is_var() && a != b))
 }
 
 /// Whether no symmetry of the initial state's frame keeps its labels: its colour refinement
@@ -172,6 +190,14 @@ fn frame_is_rigid(init: &CSet, legs: &[Option<Vec<HomId>>]) -> bool {
     for h in s.homs().filter(|&h| is_frame(s.hom(h).dom)) {
         for p in init.parts(s.hom(h).dom) {
             frame.set_subpart(p, h, init.subpart(p, h));
+        }
+    }
+    for t in s.attrtypes() {
+        frame.set_n_vars(t, init.n_vars(t));
+    }
+    for a in s.attrs().filter(|&a| is_frame(s.attr(a).dom)) {
+        for p in init.parts(s.attr(a).dom) {
+            frame.set_attr(p, a, init.attr(p, a).clone());
         }
     }
     colours(&frame, true).iter().all(|c| {
@@ -220,9 +246,6 @@ impl GroundTask {
     /// identified, or why it has none.
     pub(crate) fn new(problem: &Problem, init: &CSet) -> Result<GroundTask, &'static str> {
         let s = problem.schema.clone();
-        if s.attrs().next().is_some() {
-            return Err("the schema has attributes");
-        }
         let legs = fact_types(init);
         if let Some(why) = problem.rules.iter().find_map(|r| rule_obstacle(r, &legs)) {
             return Err(why);
@@ -268,14 +291,11 @@ impl GroundTask {
             images: Vec::new(),
             legs,
         };
-        for f in 0..n_init {
-            if fluent[f] != u32::MAX {
-                set_bit(&mut task.init, fluent[f]);
-            }
+        for &f in fluent.iter().take(n_init).filter(|&&f| f != u32::MAX) {
+            set_bit(&mut task.init, f);
         }
         let fluents = |facts: &[u32]| -> Vec<u32> {
-            let mut v: Vec<u32> =
-                facts.iter().map(|&f| fluent[f as usize]).filter(|&f| f != u32::MAX).collect();
+            let mut v: Vec<u32> = facts.iter().map(|&f| fluent[f as usize]).filter(|&f| f != u32::MAX).collect();
             v.sort_unstable();
             v.dedup();
             v

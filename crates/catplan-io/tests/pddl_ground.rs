@@ -1,0 +1,74 @@
+//! Breadth-first search on the ground form (states as bit sets of facts, see
+//! `catplan_plan::ground`) checked against outside truth and against the search on C-sets:
+//! every IPC instance has a ground form; its plans have Fast Downward's optimal cost and are
+//! valid under VAL (when `CATPLAN_VALIDATE` is set) and under catplan's own replay; and with a
+//! goal that never holds both searches visit the whole state space and count the same states
+//! (on a frame without symmetries, isomorphic states are equal fact sets).
+
+mod pddl_support;
+
+use catplan_core::{CSet, Morphism};
+use catplan_io::pddl::load;
+use catplan_plan::{
+    ground, plan, validate, Algorithm, Forbid, Goal, HeuristicKind, Problem, SearchConfig, SearchResult,
+};
+use catplan_plan::{Limits, Status};
+use pddl_support::*;
+
+fn bfs(problem: &Problem, ground: bool, max_states: Option<u64>) -> SearchResult {
+    let limits = Limits { max_states, ..Limits::default() };
+    let c = SearchConfig { ground, limits, ..SearchConfig::new(Algorithm::Bfs, HeuristicKind::Blind) };
+    plan(problem, &c).expect("the search runs")
+}
+
+/// A goal that holds nowhere: the empty pattern, with itself forbidden.
+fn never(problem: &Problem) -> Goal {
+    let empty = CSet::new(problem.schema.clone());
+    let map = Morphism::identity(&empty);
+    Goal { pattern: empty.clone(), pins: Vec::new(), forbid: vec![Forbid { pattern: empty, map, pins: Vec::new() }] }
+}
+
+#[test]
+fn every_instance_plans_optimally_and_validly_on_its_ground_form() {
+    let val = validate_tool();
+    for (domain, problem, cost) in instances() {
+        let (d, p) = texts(&domain, &problem);
+        let task = load(&d, &p).unwrap_or_else(|e| panic!("{domain}/{problem}: {e}"));
+        assert_eq!(ground::obstacle(&task.problem), None, "{domain}/{problem}");
+        let r = bfs(&task.problem, true, None);
+        assert!(r.stats.ground_actions.is_some_and(|n| n > 0), "{domain}/{problem}: {:?}", r.stats);
+        assert_eq!(r.cost, Some(cost as f64), "{domain}/{problem}");
+        validate(&task.problem, &r.steps).unwrap_or_else(|e| panic!("{domain}/{problem}: catplan's replay: {e}"));
+        if let Some(val) = &val {
+            let (dp, pp) = paths(&domain, &problem);
+            val_check(val, &dp, &pp, &task.ipc_plan(&r.steps)).unwrap_or_else(|e| panic!("{domain}/{problem}: {e}"));
+        }
+    }
+}
+
+#[test]
+fn ground_and_cset_searches_count_the_same_states() {
+    let mut compared = 0;
+    for (domain, problem, _) in instances() {
+        let (d, p) = texts(&domain, &problem);
+        let mut task = load(&d, &p).unwrap();
+        task.problem.goal = never(&task.problem);
+        let ground = bfs(&task.problem, true, Some(3_000));
+        if ground.status != Status::Unsolvable {
+            continue; // too many states for the search on C-sets in a debug build
+        }
+        let csets = bfs(&task.problem, false, None);
+        assert_eq!(csets.status, Status::Unsolvable, "{domain}/{problem}");
+        assert!(ground.stats.ground_actions.is_some() && csets.stats.ground_actions.is_none());
+        assert_eq!(ground.stats.stored, csets.stats.stored, "{domain}/{problem}: states");
+        assert_eq!(ground.stats.generated, csets.stats.generated, "{domain}/{problem}: successors");
+        assert_eq!(ground.stats.duplicates, csets.stats.duplicates, "{domain}/{problem}: duplicates");
+        // Blocksworld with an arm has 22, 125 and 866 states for 3, 4 and 5 blocks.
+        let known = [("p01-3blocks", 22), ("p02-4blocks", 125), ("p03-5blocks", 866)];
+        if let Some((_, n)) = known.iter().find(|(p, _)| domain == "blocksworld" && *p == problem) {
+            assert_eq!(ground.stats.stored, *n, "{domain}/{problem}");
+        }
+        compared += 1;
+    }
+    assert!(compared >= 8, "only {compared} instances compared");
+}
