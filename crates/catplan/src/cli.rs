@@ -102,6 +102,10 @@ pub struct PlanArgs {
     /// conditions) instead of taking turns between the estimates without and with them.
     #[arg(long)]
     pub no_alternate: bool,
+    /// Run bfs on C-sets even where the problem has a ground form (rules that only add and
+    /// delete facts about named elements, as PDDL's do; there states are bit sets of facts).
+    #[arg(long)]
+    pub no_ground: bool,
     /// Do not identify states up to isomorphism (compare exact ids instead).
     #[arg(long)]
     pub no_iso: bool,

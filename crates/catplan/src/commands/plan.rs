@@ -86,6 +86,7 @@ fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
     c.depth_bound = a.depth_bound;
     c.preferred_operators = !a.no_preferred;
     c.alternate = !a.no_alternate;
+    c.ground = !a.no_ground;
     c.dedupe = if a.no_iso { Dedupe::Exact } else { Dedupe::Isomorphism };
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = cancel.clone();
@@ -162,8 +163,9 @@ fn summary(a: &PlanArgs, r: &SearchResult) -> String {
             r.limit.map_or("search".to_string(), |l| format!("{l:?}").to_lowercase())
         ),
     };
+    let ground = s.ground_actions.map_or(String::new(), |n| format!(", on the ground form ({n} ground actions)"));
     format!(
-        "{head}\n{} / {}: expanded {}, generated {}, stored {}, duplicates pruned {} ({} up to isomorphism), {:.0} states/s, peak memory {:.1} MB, {:.3} s",
+        "{head}\n{} / {}: expanded {}, generated {}, stored {}, duplicates pruned {} ({} up to isomorphism), {:.0} states/s, peak memory {:.1} MB, {:.3} s{ground}",
         a.search, a.heuristic, s.expanded, s.generated, s.stored, s.duplicates, s.iso_duplicates, s.states_per_second, s.peak_memory_mb, s.time_secs
     )
 }
