@@ -391,6 +391,18 @@ impl CSet {
         None
     }
 
+    /// The first part of `ob` whose morphisms `homs` point at `targets` (one each), if any; with
+    /// no morphisms, the first part of `ob`.
+    pub fn part_with_legs(&self, ob: ObId, homs: &[HomId], targets: &[Part]) -> Option<Part> {
+        let Some((&first, rest)) = homs.split_first() else {
+            return self.parts(ob).next();
+        };
+        self.incident(targets[0], first)
+            .iter()
+            .copied()
+            .find(|&p| rest.iter().zip(&targets[1..]).all(|(&h, &t)| self.subpart(p, h) == t))
+    }
+
     /// Finds a part of `ob` other than `x` that agrees with `x` on all of `homs` (with no
     /// legs, every other part of `ob` does, as [`CSet::validate`] sees it).
     pub fn duplicate_of(&self, ob: ObId, x: Part, homs: &[HomId]) -> Option<Part> {

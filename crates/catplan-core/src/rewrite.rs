@@ -595,19 +595,6 @@ impl CompiledRule<'_> {
         })
     }
 
-    /// Calls `f` with each extension of the match `m` (of `L` in `x`) to the pattern of NAC
-    /// `index` (each map `N -> x` that agrees with `m` along the NAC's map `L -> N`), until it
-    /// breaks. A NAC forbids `m` exactly when it has an extension.
-    pub fn for_each_nac_extension(
-        &self,
-        x: &CSet,
-        m: &Match,
-        index: usize,
-        f: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
-    ) -> ControlFlow<()> {
-        self.nac_run(x, &|o, p| m.at(o, p), &|t, i| m.var(t, i), index, f)
-    }
-
     fn search(
         &self,
         x: &CSet,
@@ -646,7 +633,9 @@ impl CompiledRule<'_> {
         }
         let (get, var) = (|o, p| a.get(o, p), |t, i| a.var(t, i).cloned());
         (0..self.nacs.len())
-            .find(|&index| self.nac_run(x, &get, &var, index, &mut |_| ControlFlow::Break(())).is_break())
+            .find(|&index| {
+                self.for_each_nac_extension(x, &get, &var, index, &mut |_| ControlFlow::Break(())).is_break()
+            })
             .map(|index| Violation::Nac { index })
     }
 
@@ -668,9 +657,11 @@ impl CompiledRule<'_> {
         rule.guards.iter().position(|g| !g.holds(&var)).map(|index| Violation::Guard { index })
     }
 
-    /// Runs NAC `index`'s search from a candidate match (`get` its part images, `var` its
-    /// variable bindings), calling `f` with each extension.
-    fn nac_run(
+    /// Calls `f` with each extension of a match of `L` in `x` (`get` gives each `L` part's
+    /// image, `var` each variable's value) to the pattern of NAC `index`: each map `N -> x`
+    /// that agrees with the match along the NAC's map `L -> N`, until `f` breaks. A NAC
+    /// forbids a match exactly when it has an extension.
+    pub fn for_each_nac_extension(
         &self,
         x: &CSet,
         get: &dyn Fn(ObId, Part) -> Part,

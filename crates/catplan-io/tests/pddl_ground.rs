@@ -3,7 +3,8 @@
 //! every IPC instance has a ground form; its plans have Fast Downward's optimal cost and are
 //! valid under VAL (when `CATPLAN_VALIDATE` is set) and under catplan's own replay; and with a
 //! goal that never holds both searches visit the whole state space and count the same states
-//! (on a frame without symmetries, isomorphic states are equal fact sets).
+//! (on a frame without symmetries, isomorphic states are equal fact sets); the heuristic
+//! searches on it estimate as on C-sets.
 
 mod pddl_support;
 
@@ -16,8 +17,12 @@ use catplan_plan::{Limits, Status};
 use pddl_support::*;
 
 fn bfs(problem: &Problem, ground: bool, max_states: Option<u64>) -> SearchResult {
+    search(problem, Algorithm::Bfs, HeuristicKind::Blind, ground, max_states)
+}
+
+fn search(problem: &Problem, a: Algorithm, h: HeuristicKind, ground: bool, max_states: Option<u64>) -> SearchResult {
     let limits = Limits { max_states, ..Limits::default() };
-    let c = SearchConfig { ground, limits, ..SearchConfig::new(Algorithm::Bfs, HeuristicKind::Blind) };
+    let c = SearchConfig { ground, limits, ..SearchConfig::new(a, h) };
     plan(problem, &c).expect("the search runs")
 }
 
@@ -71,4 +76,32 @@ fn ground_and_cset_searches_count_the_same_states() {
         compared += 1;
     }
     assert!(compared >= 8, "only {compared} instances compared");
+}
+
+#[test]
+fn heuristic_searches_on_the_ground_form_agree_with_those_on_csets() {
+    // The relaxed heuristics read a ground state's facts off its bits: the initial estimates
+    // are those of the C-set's facts, the optimal searches find the optimal costs, every plan
+    // replays. (Greedy searches may take other plans: successors come in another order.)
+    let optimal = [(Algorithm::Astar, HeuristicKind::Blind), (Algorithm::Astar, HeuristicKind::HMax)];
+    let greedy = [
+        (Algorithm::LazyGbfs, HeuristicKind::HFF),
+        (Algorithm::Gbfs, HeuristicKind::HFF),
+        (Algorithm::Wastar, HeuristicKind::HAdd),
+    ];
+    for (domain, problem, cost) in instances() {
+        let (d, p) = texts(&domain, &problem);
+        let task = load(&d, &p).unwrap();
+        for (a, h) in optimal.into_iter().chain(greedy) {
+            let (g, c) = (search(&task.problem, a, h, true, None), search(&task.problem, a, h, false, None));
+            let what = format!("{domain}/{problem} with {a:?}/{h:?}");
+            assert!(g.stats.ground_actions.is_some() && c.stats.ground_actions.is_none(), "{what}");
+            assert_eq!(g.stats.initial_h, c.stats.initial_h, "{what}: initial estimate");
+            assert!(g.solved() && c.solved(), "{what}");
+            if optimal.contains(&(a, h)) {
+                assert_eq!((g.cost, c.cost), (Some(cost as f64), Some(cost as f64)), "{what}");
+            }
+            validate(&task.problem, &g.steps).unwrap_or_else(|e| panic!("{what}: {e}"));
+        }
+    }
 }

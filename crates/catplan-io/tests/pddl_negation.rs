@@ -2,7 +2,7 @@
 //! negated fact that the actions deleting `(busy)` achieve. Checked by hand on a one-handed
 //! robot, and over every state of a small domain against the true distances (breadth-first
 //! search): h^max stays admissible, its dead ends are real, and it sees the step that clears
-//! the way.
+//! the way; the searches on the ground form and on C-sets agree on every state.
 
 use catplan_io::pddl::load;
 use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig, SearchResult, Status};
@@ -22,8 +22,14 @@ fn problem(init: &str, goal: &str) -> String {
 }
 
 fn run(init: &str, goal: &str, algorithm: Algorithm, h: HeuristicKind) -> SearchResult {
+    run_on(init, goal, algorithm, h, true)
+}
+
+/// [`run`], on the ground form (`ground`) or on C-sets.
+fn run_on(init: &str, goal: &str, algorithm: Algorithm, h: HeuristicKind, ground: bool) -> SearchResult {
     let task = load(HAND, &problem(init, goal)).unwrap_or_else(|e| panic!("{init} / {goal}: {e}"));
-    plan(&task.problem, &SearchConfig::new(algorithm, h)).expect("the search runs")
+    let config = SearchConfig { ground, ..SearchConfig::new(algorithm, h) };
+    plan(&task.problem, &config).expect("the search runs")
 }
 
 #[test]
@@ -77,6 +83,12 @@ fn hmax_with_negated_facts_is_admissible_and_its_dead_ends_are_real_in_every_sta
             // (The lazy search tests the goal before it evaluates anything.)
             let hf = hff.stats.initial_h.unwrap_or(0.0);
             states += 1;
+            // The searches ran on the ground form; on C-sets they find the same.
+            assert!(truth.stats.ground_actions.is_some() && hmax.stats.ground_actions.is_some());
+            let csets = run_on(&init, goal, Algorithm::Astar, HeuristicKind::HMax, false);
+            assert_eq!((csets.cost, csets.stats.initial_h), (truth.cost, hmax.stats.initial_h), "{init} / {goal}");
+            let csets = run_on(&init, goal, Algorithm::LazyGbfs, HeuristicKind::HFF, false);
+            assert_eq!(csets.stats.initial_h, hff.stats.initial_h, "{init} / {goal}: hFF on C-sets");
             assert_eq!(hmax.cost, truth.cost, "{init} / {goal}: A* with h^max is optimal");
             assert_eq!(hff.status == Status::Solved, truth.cost.is_some(), "{init} / {goal}: hFF's search");
             assert_eq!(h.is_finite(), hf.is_finite(), "{init} / {goal}: h^max and hFF see the same dead ends");

@@ -81,13 +81,13 @@ fn named_loaves_are_no_longer_one_state_and_plans_cost_the_same() {
         assert_eq!((plain.stats.stored, named.stats.stored), (4, 8), "{algorithm:?}");
         assert!(named.stats.duplicates > 0, "{:?}", named.stats);
         // On C-sets the toasts' ids differ between the orders, so they meet up to isomorphism;
-        // breadth-first search on the ground form (named loaves: no symmetry left) compares
-        // fact sets and finds the same 8 states.
+        // the search on the ground form (named loaves: no symmetry left) compares fact sets and
+        // finds the same 8 states.
         let config = SearchConfig { ground: false, ..SearchConfig::new(algorithm, HeuristicKind::Blind) };
         let on_csets = search_with(&loaded, "everything_named", &config);
         assert_eq!(on_csets.stats.stored, 8);
         assert!(on_csets.stats.iso_duplicates > 0, "the toasts are anonymous: {:?}", on_csets.stats);
-        assert_eq!(named.stats.ground_actions.is_some(), algorithm == Algorithm::Bfs, "{algorithm:?}");
+        assert!(named.stats.ground_actions.is_some(), "{algorithm:?}: named loaves have a ground form");
         assert_eq!(plain.stats.ground_actions, None, "the unnamed loaves are interchangeable");
     }
     // Two toasted loaves, whichever: the same optimal cost, more states stored when named.

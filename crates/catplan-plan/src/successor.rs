@@ -3,7 +3,9 @@
 //! arrays of part ids so a search node costs a few words, and turned back into [`Match`]es
 //! (variables read off the state) when a rewrite needs them.
 
-use catplan_core::{AttrId, CSet, CompiledRule, Match, Morphism, ObId, Part, RewriteError, Rewritten, Rule, Value};
+use catplan_core::{
+    AttrId, AttrTypeId, CSet, CompiledRule, Match, Morphism, ObId, Part, RewriteError, Rewritten, Rule, Value,
+};
 use std::ops::ControlFlow;
 
 /// Where each variable of a rule's left-hand side can be read from: an attribute of a part.
@@ -89,6 +91,13 @@ impl<'p> Successors<'p> {
     /// The image of one `L` part in a flat match.
     pub fn image(&self, rule: usize, images: &[Part], ob: ObId, x: Part) -> Part {
         images[self.shapes[rule].offsets[ob.idx()] + x as usize]
+    }
+
+    /// The value a flat match binds to variable `i` of attribute type `t` of the rule's `L`,
+    /// read off the state `x` it lives in (`None` if no attribute of `L` holds it).
+    pub fn var(&self, rule: usize, images: &[Part], x: &CSet, t: AttrTypeId, i: u32) -> Option<Value> {
+        let (o, p, a) = self.shapes[rule].var_sources[t.idx()][i as usize]?;
+        Some(x.attr(self.image(rule, images, o, p), a).clone())
     }
 
     /// Rebuilds a match from its flat images, reading variable bindings off `x`.

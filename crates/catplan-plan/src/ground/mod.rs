@@ -28,18 +28,24 @@
 //! Plans are replayed on C-sets from the labelled initial state, so their steps and bindings
 //! are those of the general search.
 
+mod apply;
+mod replay;
 mod search;
+mod space;
 mod table;
 
+pub(crate) use replay::replay;
 pub(crate) use search::bfs;
+pub(crate) use space::GroundSpace;
 
 use crate::goal::GoalChecker;
 use crate::problem::Problem;
 use crate::replay::keep_labels;
 use crate::rows::Rows;
 use crate::successor::Successors;
+use catplan_core::hom::Assignment;
 use catplan_core::iso::colours;
-use catplan_core::{CSet, CompiledRule, HomId, ObId, Part, Rule};
+use catplan_core::{CSet, CompiledRule, HomId, Match, ObId, Part, Rule, SearchPlan};
 use rustc_hash::FxHashSet;
 use std::ops::ControlFlow;
 
@@ -89,6 +95,12 @@ pub(crate) struct GroundTask {
     pub(crate) images: Vec<Box<[Part]>>,
     /// Per object type: whether it is a fact type, and its legs.
     pub(crate) legs: Vec<Option<Vec<HomId>>>,
+    /// The universe: the initial state with every reachable fact.
+    pub(crate) universe: CSet,
+    /// Per fluent: its part of the universe.
+    pub(crate) fluent_parts: Vec<(ObId, Part)>,
+    /// The facts that always hold, as parts of the universe.
+    pub(crate) static_parts: Vec<(ObId, Part)>,
 }
 
 /// The universe being grown: a C-set, and a number for each of its facts.
@@ -97,6 +109,8 @@ struct Universe {
     legs: Vec<Option<Vec<HomId>>>,
     /// Per fact type, per part: its fact number.
     ids: Vec<Vec<u32>>,
+    /// Per fact number: its type and part.
+    parts: Vec<(ObId, Part)>,
     n_facts: usize,
 }
 
@@ -109,7 +123,7 @@ impl Universe {
     /// The fact of type `o` on these leg targets, added if missing.
     fn find_or_add(&mut self, o: ObId, targets: &[Part]) -> u32 {
         let legs = self.legs[o.idx()].as_ref().expect("a fact type");
-        if let Some(p) = find_fact(&self.u, legs, targets) {
+        if let Some(p) = self.u.part_with_legs(o, legs, targets) {
             return self.fact(o, p);
         }
         let p = self.u.add_part(o);
@@ -117,18 +131,10 @@ impl Universe {
             self.u.set_subpart(p, h, t);
         }
         self.ids[o.idx()].push(self.n_facts as u32);
+        self.parts.push((o, p));
         self.n_facts += 1;
         self.n_facts as u32 - 1
     }
-}
-
-/// The part of a fact type (legs `legs`) pointing at `targets` in `x`, if any.
-pub(crate) fn find_fact(x: &CSet, legs: &[HomId], targets: &[Part]) -> Option<Part> {
-    let (&first, rest) = legs.split_first()?;
-    x.incident(targets[0], first)
-        .iter()
-        .copied()
-        .find(|&p| rest.iter().zip(&targets[1..]).all(|(&h, &t)| x.subpart(p, h) == t))
 }
 
 /// Per object type: its legs if it is a fact type (nothing points at it, no attributes,
@@ -253,11 +259,12 @@ impl GroundTask {
         if !frame_is_rigid(init, &legs) {
             return Err("the frame has interchangeable elements");
         }
-        let mut uni = Universe { u: init.clone(), legs: legs.clone(), ids: Vec::new(), n_facts: 0 };
+        let mut uni = Universe { u: init.clone(), legs: legs.clone(), ids: Vec::new(), parts: Vec::new(), n_facts: 0 };
         for o in s.obs() {
-            let n = if legs[o.idx()].is_some() { init.n_parts(o) as usize } else { 0 };
-            uni.ids.push((uni.n_facts as u32..(uni.n_facts + n) as u32).collect());
-            uni.n_facts += n;
+            let n = if legs[o.idx()].is_some() { init.n_parts(o) } else { 0 };
+            uni.ids.push((uni.n_facts as u32..uni.n_facts as u32 + n).collect());
+            uni.parts.extend((0..n).map(|p| (o, p)));
+            uni.n_facts += n as usize;
         }
         let n_init = uni.n_facts;
         let succ = Successors::new(&problem.rules);
@@ -275,6 +282,9 @@ impl GroundTask {
                 n_fluents += 1;
             }
         }
+        let fact_parts = &uni.parts;
+        let fluent_parts = (0..uni.n_facts).filter(|&f| fluent[f] != u32::MAX).map(|f| fact_parts[f]).collect();
+        let static_parts = (0..uni.n_facts).filter(|&f| fluent[f] == u32::MAX).map(|f| fact_parts[f]).collect();
         let mut task = GroundTask {
             n_fluents: n_fluents as usize,
             init: vec![0; (n_fluents as usize).div_ceil(64)],
@@ -290,6 +300,9 @@ impl GroundTask {
             rule_of: Vec::new(),
             images: Vec::new(),
             legs,
+            universe: CSet::new(s.clone()),
+            fluent_parts,
+            static_parts,
         };
         for &f in fluent.iter().take(n_init).filter(|&&f| f != u32::MAX) {
             set_bit(&mut task.init, f);
@@ -302,11 +315,12 @@ impl GroundTask {
         };
         let mut condition_facts = 0usize;
         for a in raw {
-            let m = succ.unflatten(a.rule as usize, &a.images, &uni.u);
-            let c = &compiled[a.rule as usize];
+            let (rule, images, u) = (a.rule as usize, &a.images, &uni.u);
+            let at = |o, p| succ.image(rule, images, o, p);
+            let var = |t, i| succ.var(rule, images, u, t, i);
             let mut sets = Vec::new();
-            for index in 0..problem.rules[a.rule as usize].nacs.len() {
-                let _ = c.for_each_nac_extension(&uni.u, &m, index, &mut |e| {
+            for index in 0..problem.rules[rule].nacs.len() {
+                let _ = compiled[rule].for_each_nac_extension(u, &at, &var, index, &mut |e| {
                     let n = &problem.rules[a.rule as usize].nacs[index].n;
                     sets.push(fluents(&facts_of(&uni, n, &|o, p| e.get(o, p))));
                     ControlFlow::Continue(())
@@ -330,6 +344,7 @@ impl GroundTask {
         }
         task.ground_goal(problem, &uni, &fluents);
         task.index_pivots();
+        task.universe = uni.u;
         Ok(task)
     }
 
@@ -387,20 +402,40 @@ fn facts_of(uni: &Universe, pattern: &CSet, at: &dyn Fn(ObId, Part) -> Part) -> 
         .collect()
 }
 
+/// Per rule, per fact part of its `L`: the match search with that part's image given.
+type Seeded = Vec<Vec<(ObId, Part, SearchPlan)>>;
+
+fn seeded_searches(rules: &[Rule], legs: &[Option<Vec<HomId>>]) -> Seeded {
+    rules
+        .iter()
+        .map(|r| {
+            let s = r.lhs.schema();
+            let opts = r.hom_options();
+            let facts = s.obs().filter(|o| legs[o.idx()].is_some()).flat_map(|o| r.lhs.parts(o).map(move |x| (o, x)));
+            facts.map(|(o, x)| (o, x, SearchPlan::compile(&r.lhs, &opts, &[(o, x)]))).collect()
+        })
+        .collect()
+}
+
 /// Grows the universe to the relaxed fixpoint and returns every ground action found in it.
+/// Each rule is searched in full once; after that only for matches that use a fact added
+/// since its last search (semi-naive evaluation), from each of its fact parts in turn.
 fn reach(
     uni: &mut Universe,
     succ: &Successors<'_>,
     compiled: &[CompiledRule<'_>],
     creations: &Creations,
 ) -> Result<Vec<RawAction>, &'static str> {
+    let rules = succ.rules();
+    let seeded = seeded_searches(rules, &uni.legs);
     let mut seen: FxHashSet<(u32, Box<[Part]>)> = FxHashSet::default();
     let mut found: Vec<(u32, Box<[Part]>)> = Vec::new();
+    let mut searched_up_to: Vec<Option<usize>> = vec![None; rules.len()];
     loop {
         let before = uni.n_facts;
         for (i, c) in compiled.iter().enumerate() {
             let start = found.len();
-            let flow = c.for_each_match_ignoring_nacs(&uni.u, &mut |m| {
+            let mut keep = |m: &Match| {
                 let key = (i as u32, succ.flatten(i, m));
                 if seen.insert(key.clone()) {
                     found.push(key);
@@ -410,7 +445,26 @@ fn reach(
                 } else {
                     ControlFlow::Continue(())
                 }
-            });
+            };
+            let from = searched_up_to[i].replace(uni.n_facts);
+            let flow = match from {
+                None => c.for_each_match_ignoring_nacs(&uni.u, &mut keep),
+                Some(k) => {
+                    let (u, rule) = (&uni.u, &rules[i]);
+                    let seeds = uni.parts[k..].iter().flat_map(|&(o, p)| {
+                        seeded[i].iter().filter(move |(so, ..)| *so == o).map(move |(.., plan)| (plan, p))
+                    });
+                    seeds
+                        .map(|(plan, p)| {
+                            plan.run(u, &[p], None, &mut |a| match valid(rule, u, a) {
+                                true => keep(&Match { morphism: a.to_morphism() }),
+                                false => ControlFlow::Continue(()),
+                            })
+                        })
+                        .find(|f| f.is_break())
+                        .unwrap_or(ControlFlow::Continue(()))
+                }
+            };
             if flow.is_break() {
                 return Err("more ground actions than the cap");
             }
@@ -428,7 +482,6 @@ fn reach(
             break;
         }
     }
-    let rules = succ.rules();
     Ok(found
         .into_iter()
         .map(|(rule, images)| {
@@ -454,6 +507,13 @@ fn reach(
             RawAction { rule, images, pre, del, add }
         })
         .collect())
+}
+
+/// Whether a homomorphism `L -> u` meets the gluing conditions and glues no attribute values
+/// apart (the rule has no guards: [`rule_obstacle`]).
+fn valid(rule: &Rule, u: &CSet, a: &Assignment<'_>) -> bool {
+    let at = |o, p| a.get(o, p);
+    rule.gluing_violations(u, &at).is_empty() && rule.attr_conflict(&at, &|t, i| a.var(t, i).cloned()).is_none()
 }
 
 /// Sets bit `i`.

@@ -10,6 +10,12 @@ pub(crate) struct StateTable {
     table: HashTable<u32>,
 }
 
+impl std::fmt::Debug for StateTable {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "StateTable({} states of {} words)", self.len(), self.words)
+    }
+}
+
 /// A hash of a state's words (FxHash's multiply-rotate, one step per word).
 fn hash(state: &[u64]) -> u64 {
     const K: u64 = 0xf135_7aea_2e62_a9c5;

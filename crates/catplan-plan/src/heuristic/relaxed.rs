@@ -178,6 +178,9 @@ pub(crate) struct Relaxation {
     achiever: Vec<u32>,
     /// Per ground action, and one more to end the last one's effects.
     slots: Vec<Slot>,
+    /// The universe as a C-set, and each of its parts' fact, for looking facts up by legs.
+    universe: CSet,
+    universe_facts: Vec<Vec<u32>>,
 }
 
 /// A ground action during a sweep: how many of its preconditions are not reached yet and the
@@ -679,7 +682,17 @@ impl Relaxation {
             marked: vec![false; n_all],
             in_plan: vec![false; n_actions],
             achiever: vec![u32::MAX; n_all],
+            universe: u,
+            universe_facts: gid,
         })
+    }
+
+    /// The fact of the part of type `ob` whose morphisms `homs` point at `targets` (elements of
+    /// the initial state), or [`UNKNOWN_FACT`] if the universe has none.
+    pub(crate) fn fact_on(&self, ob: ObId, homs: &[HomId], targets: &[Part]) -> u32 {
+        self.universe
+            .part_with_legs(ob, homs, targets)
+            .map_or(UNKNOWN_FACT, |p| self.universe_facts[ob.idx()][p as usize])
     }
 
     /// The number of facts and ground actions (goal actions included).

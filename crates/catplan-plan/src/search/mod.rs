@@ -14,6 +14,7 @@ mod dfs;
 mod lazy;
 
 use crate::goal::GoalChecker;
+use crate::ground::{GroundSpace, GroundTask};
 use crate::heuristic::relaxed::FactCols;
 use crate::heuristic::{Evaluation, Heuristic, HeuristicKind, RelaxError};
 use crate::limits::{Budget, LimitKind, Limits};
@@ -240,24 +241,32 @@ pub fn plan_with_progress(
     if config.algorithm == Algorithm::Dfs {
         return dfs::search(problem, config, progress);
     }
-    if config.ground && config.algorithm == Algorithm::Bfs && config.dedupe == Dedupe::Isomorphism {
-        let budget = Budget::new(&config.limits);
-        let init = keep_labels(&problem.init, &problem.identifying_labels());
-        if let Ok(task) = crate::ground::GroundTask::new(problem, &init) {
-            return crate::ground::bfs(problem, config, &task, budget, progress);
-        }
-    }
     let heuristic = match config.algorithm {
         Algorithm::Bfs | Algorithm::Ucs => HeuristicKind::Blind,
         _ => config.heuristic,
     };
-    let mut engine = Engine::new(problem, config, heuristic, progress)?;
+    let budget = Budget::new(&config.limits);
+    let ground = ground_task(problem, config, heuristic);
+    if let (Some(task), Algorithm::Bfs) = (&ground, config.algorithm) {
+        return crate::ground::bfs(problem, config, task, budget, progress);
+    }
+    let mut engine = Engine::new(problem, config, heuristic, ground, budget, progress)?;
     let outcome = match config.algorithm {
         Algorithm::Bfs => bfs::search(&mut engine),
         Algorithm::LazyGbfs => lazy::search(&mut engine),
         a => best_first::search(&mut engine, a),
     };
     engine.finish(outcome)
+}
+
+/// The problem's ground form, where the search can run on it: asked for, states identified
+/// up to isomorphism, and a heuristic that reads facts (goal counting matches C-sets).
+fn ground_task(problem: &Problem, config: &SearchConfig, heuristic: HeuristicKind) -> Option<GroundTask> {
+    if !config.ground || config.dedupe != Dedupe::Isomorphism || heuristic == HeuristicKind::GoalCount {
+        return None;
+    }
+    let init = keep_labels(&problem.init, &problem.identifying_labels());
+    GroundTask::new(problem, &init).ok()
 }
 
 /// How the search loop ended.
@@ -281,11 +290,20 @@ pub(crate) struct NodeInfo {
 
 pub(crate) const NO_PARENT: StateId = StateId::MAX;
 
-/// A generated successor before it is stored.
+/// A generated successor before it is stored. On the ground form its images are the one
+/// ground action.
 pub(crate) struct Child {
     pub(crate) rule: usize,
     pub(crate) images: Box<[Part]>,
-    pub(crate) rw: Rewritten,
+    pub(crate) state: ChildState,
+}
+
+/// A successor state: a rewritten C-set, or a bit set of the ground form. (Not boxed: a
+/// child lives only until it is stored, and a search makes one kind.)
+#[allow(clippy::large_enum_variant)]
+pub(crate) enum ChildState {
+    Rewritten(Rewritten),
+    Ground(Box<[u64]>),
 }
 
 /// Shared machinery of the searches.
@@ -303,6 +321,8 @@ pub(crate) struct Engine<'p, 'c> {
     progress: &'c mut dyn FnMut(&Progress),
     /// The labels that identify states ([`Problem::identifying_labels`]).
     pinned: FxHashSet<Arc<str>>,
+    /// The ground form, when the states live there instead of in `store`.
+    ground: Option<GroundSpace>,
 }
 
 impl<'p, 'c> Engine<'p, 'c> {
@@ -310,9 +330,10 @@ impl<'p, 'c> Engine<'p, 'c> {
         problem: &'p Problem,
         config: &'c SearchConfig,
         heuristic: HeuristicKind,
+        ground: Option<GroundTask>,
+        budget: Budget,
         progress: &'c mut dyn FnMut(&Progress),
     ) -> Result<Engine<'p, 'c>, PlanError> {
-        let budget = Budget::new(&config.limits);
         let succ = Successors::new(&problem.rules);
         let goal = GoalChecker::new(&problem.goal);
         let pinned = problem.identifying_labels();
@@ -331,14 +352,43 @@ impl<'p, 'c> Engine<'p, 'c> {
             closed: false,
         }];
         debug_assert_eq!(root, 0);
-        let stats = Stats { relaxed_size: heuristic.relaxation().map(|r| r.size()), ..Stats::default() };
-        Ok(Engine { problem, config, succ, goal, store, nodes, facts, heuristic, stats, budget, progress, pinned })
+        let ground = ground.map(|task| GroundSpace::new(task, heuristic.relaxation(), &problem.rules));
+        let stats = Stats {
+            relaxed_size: heuristic.relaxation().map(|r| r.size()),
+            ground_actions: ground.as_ref().map(|g| g.task.n_actions() as u64),
+            ..Stats::default()
+        };
+        Ok(Engine {
+            problem,
+            config,
+            succ,
+            goal,
+            store,
+            nodes,
+            facts,
+            heuristic,
+            stats,
+            budget,
+            progress,
+            pinned,
+            ground,
+        })
+    }
+
+    /// The number of stored states.
+    fn n_stored(&self) -> usize {
+        self.ground.as_ref().map_or(self.store.len(), GroundSpace::len)
+    }
+
+    /// A rough count of the bytes the stored states hold.
+    fn stored_bytes(&self) -> usize {
+        self.ground.as_ref().map_or_else(|| self.store.approx_bytes(), GroundSpace::bytes)
     }
 
     /// Checks the limits.
     pub(crate) fn limit_hit(&mut self) -> Option<LimitKind> {
-        let store = &self.store;
-        self.budget.check(store.len() as u64, || store.approx_bytes() as u64)
+        let (n, bytes) = (self.n_stored() as u64, self.stored_bytes() as u64);
+        self.budget.check(n, || bytes)
     }
 
     /// Reports progress every so many expansions.
@@ -349,7 +399,7 @@ impl<'p, 'c> Engine<'p, 'c> {
             let p = Progress {
                 expanded: self.stats.expanded,
                 generated: self.stats.generated,
-                stored: self.store.len() as u64,
+                stored: self.n_stored() as u64,
                 open,
                 g: n.g,
                 h: n.h,
@@ -361,39 +411,59 @@ impl<'p, 'c> Engine<'p, 'c> {
 
     /// Whether the goal holds in a stored state.
     pub(crate) fn is_goal(&self, id: StateId) -> bool {
-        self.goal.holds(self.store.get(id))
+        match &self.ground {
+            Some(g) => g.is_goal(id),
+            None => self.goal.holds(self.store.get(id)),
+        }
     }
 
-    /// The valid matches of every rule in a stored state, flattened.
+    /// The valid matches of every rule in a stored state, flattened (on the ground form, the
+    /// applicable ground actions).
     pub(crate) fn matches(&mut self, id: StateId) -> Vec<(usize, Box<[Part]>)> {
-        let ms = self.succ.all_matches(self.store.get(id));
+        let ms = match &self.ground {
+            Some(g) => {
+                let rule_of = &g.task.rule_of;
+                g.applicable(id).into_iter().map(|a| (rule_of[a as usize] as usize, Box::from([a as Part]))).collect()
+            }
+            None => self.succ.all_matches(self.store.get(id)),
+        };
         self.stats.matches += ms.len() as u64;
         ms
     }
 
     /// Applies one match to a stored state.
     pub(crate) fn apply(&mut self, id: StateId, rule: usize, images: Box<[Part]>) -> Child {
+        self.stats.generated += 1;
+        if let Some(g) = &self.ground {
+            return Child { rule, state: ChildState::Ground(g.successor(id, images[0])), images };
+        }
         let x = self.store.get(id);
         let m = self.succ.unflatten(rule, &images, x);
         let rw = self.succ.apply(x, rule, &m).expect("a valid match rewrites");
-        self.stats.generated += 1;
-        Child { rule, images, rw }
+        Child { rule, images, state: ChildState::Rewritten(rw) }
     }
 
     /// Every successor of a stored state.
     pub(crate) fn successors(&mut self, id: StateId) -> Vec<Child> {
+        if self.ground.is_some() {
+            let matches = self.matches(id);
+            return matches.into_iter().map(|(rule, images)| self.apply(id, rule, images)).collect();
+        }
         let children = self.succ.all_successors(self.store.get(id)).expect("a valid match rewrites");
         self.stats.matches += children.len() as u64;
         self.stats.generated += children.len() as u64;
-        children.into_iter().map(|(rule, images, rw)| Child { rule, images, rw }).collect()
+        children
+            .into_iter()
+            .map(|(rule, images, rw)| Child { rule, images, state: ChildState::Rewritten(rw) })
+            .collect()
     }
 
     /// Stores a successor of `parent`. New states get a record; for duplicates the caller
     /// decides whether the new path is better ([`Engine::relink`]).
     pub(crate) fn insert(&mut self, parent: StateId, child: Child) -> (Lookup, f64, Box<[Part]>, usize) {
-        let facts = match (self.heuristic.relaxation(), &self.facts[parent as usize]) {
-            (Some(r), Some(pf)) => {
-                Some(r.child_facts(pf, child.rule, &child.images, &child.rw, self.store.get(parent)))
+        let facts = match (self.heuristic.relaxation(), &self.facts[parent as usize], &child.state) {
+            (Some(r), Some(pf), ChildState::Rewritten(rw)) => {
+                Some(r.child_facts(pf, child.rule, &child.images, rw, self.store.get(parent)))
             }
             _ => None,
         };
@@ -401,7 +471,11 @@ impl<'p, 'c> Engine<'p, 'c> {
         let g = self.nodes[parent as usize].g + cost;
         let depth = self.nodes[parent as usize].depth + 1;
         let (rule, images) = (child.rule, child.images);
-        let lookup = self.store.insert(child.rw.state);
+        let lookup = match (child.state, &mut self.ground) {
+            (ChildState::Rewritten(rw), _) => self.store.insert(rw.state),
+            (ChildState::Ground(bits), Some(g)) => g.insert(&bits),
+            (ChildState::Ground(_), None) => unreachable!("ground successors come from the ground form"),
+        };
         match lookup {
             Lookup::New(id) => {
                 debug_assert_eq!(id as usize, self.nodes.len());
@@ -444,7 +518,9 @@ impl<'p, 'c> Engine<'p, 'c> {
         if !n.h.is_nan() && !want_preferred {
             return Evaluation { h: n.h, preferred: Vec::new() };
         }
-        let (x, facts) = (self.store.get(id), self.facts[id as usize].as_ref());
+        let ground_facts = self.ground.as_ref().and_then(|g| g.facts(id));
+        let on_ground = self.ground.is_some();
+        let (x, facts) = state_and_facts(&self.store, &self.facts, on_ground, id, ground_facts.as_ref());
         let e = self.heuristic.evaluate(&self.goal, x, facts, want_preferred, true);
         self.stats.evaluated += 1;
         self.nodes[id as usize].h = e.h;
@@ -457,12 +533,17 @@ impl<'p, 'c> Engine<'p, 'c> {
     /// Evaluates the heuristic at a stored state without negative conditions (not cached;
     /// see [`Heuristic::has_plain`]).
     pub(crate) fn evaluate_plain(&mut self, id: StateId, want_preferred: bool) -> Evaluation {
-        let (x, facts) = (self.store.get(id), self.facts[id as usize].as_ref());
+        let ground_facts = self.ground.as_ref().and_then(|g| g.facts(id));
+        let on_ground = self.ground.is_some();
+        let (x, facts) = state_and_facts(&self.store, &self.facts, on_ground, id, ground_facts.as_ref());
         self.heuristic.evaluate(&self.goal, x, facts, want_preferred, false)
     }
 
     /// The ground action of a successor, for preferred operators.
     pub(crate) fn action_of(&self, parent: StateId, rule: usize, images: &[Part]) -> Option<u32> {
+        if let Some(g) = &self.ground {
+            return g.relaxed_action(images[0]);
+        }
         self.heuristic.action_of(rule, images, self.facts[parent as usize].as_ref(), self.problem)
     }
 
@@ -473,16 +554,16 @@ impl<'p, 'c> Engine<'p, 'c> {
             Outcome::Unsolvable => (Status::Unsolvable, None, None),
             Outcome::Limit(k) => (Status::Limit, Some(k), None),
         };
-        self.stats.stored = self.store.len() as u64;
+        self.stats.stored = self.n_stored() as u64;
         let c = self.store.counters();
         self.stats.iso_tests = c.iso_tests;
         self.stats.hash_collisions = c.collisions;
-        let store = &self.store;
-        self.budget.sample_memory(|| store.approx_bytes() as u64);
+        let bytes = self.stored_bytes() as u64;
+        self.budget.sample_memory(|| bytes);
         fill_times(&mut self.stats, &self.budget);
         // Freeing millions of stored states takes a noticeable share of a search's time;
         // nobody waits for it (a program that exits right away does not free them at all).
-        let garbage = (self.store, self.nodes, self.facts);
+        let garbage = (self.store, self.nodes, self.facts, self.ground);
         // (If no thread can be started, the closure and the states are dropped right here.)
         let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
         Ok(SearchResult {
@@ -501,6 +582,10 @@ impl<'p, 'c> Engine<'p, 'c> {
             chain.push(self.nodes[*chain.last().expect("nonempty") as usize].parent);
         }
         chain.reverse();
+        if let Some(g) = &self.ground {
+            let actions: Vec<u32> = chain[1..].iter().map(|&id| self.nodes[id as usize].images[0]).collect();
+            return crate::ground::replay(self.problem, &g.task, &actions);
+        }
         let mut hops = Vec::new();
         for w in chain.windows(2) {
             let n = &self.nodes[w[1] as usize];
@@ -512,6 +597,23 @@ impl<'p, 'c> Engine<'p, 'c> {
             });
         }
         replay_hops(self.problem, &self.succ, &self.pinned, &hops)
+    }
+}
+
+/// A stored state and its relaxed facts, for the heuristic: on the ground form the facts
+/// read off its bits (`ground_facts`) and the initial C-set, which only goal counting would
+/// read and which never runs there.
+fn state_and_facts<'a>(
+    store: &'a StateStore,
+    facts: &'a [Option<FactCols>],
+    on_ground: bool,
+    id: StateId,
+    ground_facts: Option<&'a FactCols>,
+) -> (&'a CSet, Option<&'a FactCols>) {
+    if on_ground {
+        (store.get(0), ground_facts)
+    } else {
+        (store.get(id), facts[id as usize].as_ref())
     }
 }
 
