@@ -8,11 +8,8 @@
 
 mod pddl_support;
 
-use catplan_core::{CSet, Morphism};
 use catplan_io::pddl::load;
-use catplan_plan::{
-    ground, plan, validate, Algorithm, Forbid, Goal, HeuristicKind, Problem, SearchConfig, SearchResult,
-};
+use catplan_plan::{ground, plan, validate, Algorithm, Goal, HeuristicKind, Problem, SearchConfig, SearchResult};
 use catplan_plan::{Limits, Status};
 use pddl_support::*;
 
@@ -24,13 +21,6 @@ fn search(problem: &Problem, a: Algorithm, h: HeuristicKind, ground: bool, max_s
     let limits = Limits { max_states, ..Limits::default() };
     let c = SearchConfig { ground, limits, ..SearchConfig::new(a, h) };
     plan(problem, &c).expect("the search runs")
-}
-
-/// A goal that holds nowhere: the empty pattern, with itself forbidden.
-fn never(problem: &Problem) -> Goal {
-    let empty = CSet::new(problem.schema.clone());
-    let map = Morphism::identity(&empty);
-    Goal { pattern: empty.clone(), pins: Vec::new(), forbid: vec![Forbid { pattern: empty, map, pins: Vec::new() }] }
 }
 
 #[test]
@@ -57,7 +47,7 @@ fn ground_and_cset_searches_count_the_same_states() {
     for (domain, problem, _) in instances() {
         let (d, p) = texts(&domain, &problem);
         let mut task = load(&d, &p).unwrap();
-        task.problem.goal = never(&task.problem);
+        task.problem.goal = Goal::never(task.problem.schema.clone());
         let ground = bfs(&task.problem, true, Some(3_000));
         if ground.status != Status::Unsolvable {
             continue; // too many states for the search on C-sets in a debug build

@@ -4,9 +4,8 @@
 //! name elements the match does not bind (`nothing lies on the disc`), and its things carry
 //! names as attributes.
 
-use catplan_core::{CSet, Morphism};
 use catplan_lang::{load, render_all, to_plan_problem};
-use catplan_plan::{ground, plan, validate, Algorithm, Forbid, Goal, HeuristicKind, Limits, Problem, SearchConfig};
+use catplan_plan::{ground, plan, validate, Algorithm, Goal, HeuristicKind, Limits, Problem, SearchConfig};
 use catplan_plan::{SearchResult, Status};
 use std::path::Path;
 
@@ -23,13 +22,6 @@ fn bfs(problem: &Problem, ground: bool) -> SearchResult {
     plan(problem, &c).expect("the search runs")
 }
 
-/// A goal that holds nowhere: the empty pattern, with itself forbidden.
-fn never(problem: &Problem) -> Goal {
-    let empty = CSet::new(problem.schema.clone());
-    let map = Morphism::identity(&empty);
-    Goal { pattern: empty.clone(), pins: Vec::new(), forbid: vec![Forbid { pattern: empty, map, pins: Vec::new() }] }
-}
-
 #[test]
 fn ground_and_cset_searches_agree_on_plans_and_state_spaces() {
     // (file, problem, optimal cost, reachable states)
@@ -42,7 +34,7 @@ fn ground_and_cset_searches_agree_on_plans_and_state_spaces() {
         assert!(g.stats.ground_actions.is_some() && c.stats.ground_actions.is_none(), "{file}");
         assert_eq!((g.cost, c.cost), (Some(cost), Some(cost)), "{file}");
         validate(&p, &g.steps).unwrap_or_else(|e| panic!("{file}: {e}"));
-        p.goal = never(&p);
+        p.goal = Goal::never(p.schema.clone());
         let (g, c) = (bfs(&p, true), bfs(&p, false));
         assert_eq!((g.status, c.status), (Status::Unsolvable, Status::Unsolvable), "{file}");
         assert_eq!((g.stats.stored, c.stats.stored), (states, states), "{file}");

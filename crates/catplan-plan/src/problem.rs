@@ -49,6 +49,18 @@ impl Goal {
         Goal { pattern, pins: Vec::new(), forbid: Vec::new() }
     }
 
+    /// A goal that holds in no state (the empty pattern, itself forbidden): a search for it
+    /// visits every reachable state, to count them or to show that none is wanted.
+    pub fn never(schema: Arc<Schema>) -> Goal {
+        let empty = CSet::new(schema);
+        let map = Morphism::identity(&empty);
+        Goal {
+            pattern: empty.clone(),
+            pins: Vec::new(),
+            forbid: vec![Forbid { pattern: empty, map, pins: Vec::new() }],
+        }
+    }
+
     /// Every label the goal refers to (its pins and its forbidden patterns' pins).
     pub fn pinned_labels(&self) -> FxHashSet<Arc<str>> {
         self.pins

@@ -84,11 +84,5 @@ pub(crate) fn bfs(
     };
     budget.sample_memory(|| states.bytes() as u64);
     fill_times(&mut stats, &budget);
-    Ok(SearchResult {
-        status,
-        limit,
-        cost: plan.as_ref().map(|p| p.cost),
-        steps: plan.map(|p| p.steps).unwrap_or_default(),
-        stats,
-    })
+    Ok(SearchResult::new(status, limit, plan, stats))
 }

@@ -99,11 +99,5 @@ pub(crate) fn search(
         None => (Status::Unsolvable, None, None),
     };
     fill_times(&mut stats, &budget);
-    Ok(SearchResult {
-        status,
-        limit,
-        cost: plan.as_ref().map(|p| p.cost),
-        steps: plan.map(|p| p.steps).unwrap_or_default(),
-        stats,
-    })
+    Ok(SearchResult::new(status, limit, plan, stats))
 }

@@ -176,6 +176,12 @@ pub struct SearchResult {
 }
 
 impl SearchResult {
+    /// The result of a search that ended with `status` (and `limit`), `plan` when solved.
+    pub(crate) fn new(status: Status, limit: Option<LimitKind>, plan: Option<Plan>, stats: Stats) -> SearchResult {
+        let cost = plan.as_ref().map(|p| p.cost);
+        SearchResult { status, limit, cost, steps: plan.map(|p| p.steps).unwrap_or_default(), stats }
+    }
+
     /// The plan, when solved.
     pub fn plan(&self) -> Option<Plan> {
         self.cost.map(|cost| Plan { cost, steps: self.steps.clone() })
@@ -566,13 +572,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         let garbage = (self.store, self.nodes, self.facts, self.ground);
         // (If no thread can be started, the closure and the states are dropped right here.)
         let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
-        Ok(SearchResult {
-            status,
-            limit,
-            cost: plan.as_ref().map(|p| p.cost),
-            steps: plan.map(|p| p.steps).unwrap_or_default(),
-            stats: self.stats,
-        })
+        Ok(SearchResult::new(status, limit, plan, self.stats))
     }
 
     /// Reads the plan off the parent records and replays it from the labelled initial state.
