@@ -86,3 +86,25 @@ fn bad_pddl_is_reported_at_its_place() {
     assert!(err.contains("bad-domain.pddl:3:"), "{err}");
     assert!(err.contains("when"), "{err}");
 }
+
+#[test]
+fn the_search_runs_on_the_ground_form_unless_told_not_to() {
+    // Breadth-first search on 4 blocks, on the ground form and (`--no-ground`) on C-sets: the
+    // same (optimal) plan cost; the summary and `--json` say which ran. (The states stored
+    // before the goal turns up differ: successors come in another order.)
+    let (d, p) = (format!("{BW}/domain.pddl"), format!("{BW}/p02-4blocks.pddl"));
+    let run = |extra: &[&str]| {
+        let mut args = vec!["plan", "--pddl", &d, &p, "--search", "bfs", "--json"];
+        args.extend_from_slice(extra);
+        let (code, out, err) = catplan(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let (ground, csets) = (run(&[]), run(&["--no-ground"]));
+    assert!(ground["stats"]["ground_actions"].as_u64().is_some_and(|n| n > 0), "{ground}");
+    assert!(csets["stats"].get("ground_actions").is_none(), "{csets}");
+    assert_eq!(ground["cost"], csets["cost"]);
+    let (code, _, err) = catplan(&["plan", "--pddl", &d, &p, "--search", "bfs"]);
+    assert_eq!(code, 0);
+    assert!(err.contains("on the ground form ("), "{err}");
+}
