@@ -587,10 +587,10 @@ impl CompiledRule<'_> {
     pub fn for_each_match_ignoring_nacs(
         &self,
         x: &CSet,
-        f: &mut dyn FnMut(&Match) -> ControlFlow<()>,
+        f: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         self.plan.run(x, &[], None, &mut |a: &Assignment<'_>| match self.first_violation_but_nacs(x, a) {
-            None => f(&Match { morphism: a.to_morphism() }),
+            None => f(a),
             Some(_) => ControlFlow::Continue(()),
         })
     }

@@ -3,6 +3,7 @@
 //! arrays of part ids so a search node costs a few words, and turned back into [`Match`]es
 //! (variables read off the state) when a rewrite needs them.
 
+use catplan_core::hom::Assignment;
 use catplan_core::{
     AttrId, AttrTypeId, CSet, CompiledRule, Match, Morphism, ObId, Part, RewriteError, Rewritten, Rule, Value,
 };
@@ -86,6 +87,12 @@ impl<'p> Successors<'p> {
     pub fn flatten(&self, rule: usize, m: &Match) -> Box<[Part]> {
         let _ = rule;
         m.morphism.components.iter().flat_map(|c| c.iter().copied()).collect()
+    }
+
+    /// The images of a homomorphism `L -> X` found by a search, flattened as [`Successors::flatten`].
+    pub fn flatten_found(&self, rule: usize, a: &Assignment<'_>) -> Box<[Part]> {
+        let lhs = &self.rules[rule].lhs;
+        lhs.schema().obs().flat_map(|o| lhs.parts(o).map(move |x| a.get(o, x))).collect()
     }
 
     /// The image of one `L` part in a flat match.

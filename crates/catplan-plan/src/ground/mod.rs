@@ -45,8 +45,10 @@ use crate::rows::Rows;
 use crate::successor::Successors;
 use catplan_core::hom::Assignment;
 use catplan_core::iso::colours;
-use catplan_core::{CSet, CompiledRule, HomId, Match, ObId, Part, Rule, SearchPlan};
-use rustc_hash::FxHashSet;
+use catplan_core::{CSet, CompiledRule, HomId, ObId, Part, Rule, SearchPlan};
+use hashbrown::HashTable;
+use rustc_hash::FxHasher;
+use std::hash::{Hash, Hasher};
 use std::ops::ControlFlow;
 
 /// Caps on the ground form; past them the search runs on C-sets.
@@ -428,16 +430,24 @@ fn reach(
 ) -> Result<Vec<RawAction>, &'static str> {
     let rules = succ.rules();
     let seeded = seeded_searches(rules, &uni.legs);
-    let mut seen: FxHashSet<(u32, Box<[Part]>)> = FxHashSet::default();
+    // The ground actions found, and a table of their indices by rule and images.
     let mut found: Vec<(u32, Box<[Part]>)> = Vec::new();
+    let mut seen: HashTable<u32> = HashTable::new();
+    let hash = |key: &(u32, Box<[Part]>)| {
+        let mut h = FxHasher::default();
+        key.hash(&mut h);
+        h.finish()
+    };
     let mut searched_up_to: Vec<Option<usize>> = vec![None; rules.len()];
     loop {
         let before = uni.n_facts;
         for (i, c) in compiled.iter().enumerate() {
             let start = found.len();
-            let mut keep = |m: &Match| {
-                let key = (i as u32, succ.flatten(i, m));
-                if seen.insert(key.clone()) {
+            let mut keep = |a: &Assignment<'_>| {
+                let key = (i as u32, succ.flatten_found(i, a));
+                let h = hash(&key);
+                if seen.find(h, |&j| found[j as usize] == key).is_none() {
+                    seen.insert_unique(h, found.len() as u32, |&j| hash(&found[j as usize]));
                     found.push(key);
                 }
                 if found.len() > MAX_ACTIONS {
@@ -457,7 +467,7 @@ fn reach(
                     seeds
                         .map(|(plan, p)| {
                             plan.run(u, &[p], None, &mut |a| match valid(rule, u, a) {
-                                true => keep(&Match { morphism: a.to_morphism() }),
+                                true => keep(a),
                                 false => ControlFlow::Continue(()),
                             })
                         })
