@@ -106,7 +106,13 @@ pub(crate) fn search(problem: &Problem, config: &SearchConfig) -> Result<SearchR
     if !std::io::stderr().is_terminal() {
         return catplan_plan::plan(problem, config);
     }
+    // At most ten lines a second: the ground form expands millions of states a second.
+    let mut last = f64::NEG_INFINITY;
     let result = catplan_plan::plan_with_progress(problem, config, &mut |p| {
+        if p.elapsed_secs - last < 0.1 {
+            return;
+        }
+        last = p.elapsed_secs;
         eprint!(
             "\r{:.1}s: expanded {}, generated {}, stored {}, open {}, g {} h {}   ",
             p.elapsed_secs, p.expanded, p.generated, p.stored, p.open, p.g, p.h
