@@ -48,6 +48,8 @@ pub enum Command {
 
 Searches: bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs (the authors' depth-first baseline).
 Heuristics: blind, goalcount, hmax, hadd, hff. Optimal: bfs (unit costs), ucs, astar with blind or hmax.
+Problems whose rules only add and delete facts about named elements (every PDDL task) are searched on
+their ground form, states as bit sets of facts: same states, millions a second (--no-ground: on C-sets).
 Exit codes: 0 solved, 1 bad input, 3 unsolvable or a limit was reached (the statistics say which).")]
     Plan(PlanArgs),
     /// Replay a plan (one step a line, as `catplan plan` prints it) and check every step and the goal.
@@ -102,7 +104,7 @@ pub struct PlanArgs {
     /// conditions) instead of taking turns between the estimates without and with them.
     #[arg(long)]
     pub no_alternate: bool,
-    /// Run bfs on C-sets even where the problem has a ground form (rules that only add and
+    /// Search on C-sets even where the problem has a ground form (rules that only add and
     /// delete facts about named elements, as PDDL's do; there states are bit sets of facts).
     #[arg(long)]
     pub no_ground: bool,
