@@ -31,7 +31,8 @@ impl fmt::Display for PddlFile {
 pub enum PddlErrorKind {
     /// The text does not parse as PDDL.
     Syntax,
-    /// A construct catplan does not translate (conditional effects, quantifiers, disjunction,
+    /// A construct catplan does not translate (`forall` effects, nested conditional effects,
+    /// universal quantifiers, disjunction,
     /// numeric fluents, derived predicates, durative actions, ...).
     Unsupported,
     /// A name that is not declared (type, predicate, object, variable).
@@ -110,12 +111,12 @@ impl PddlError {
     ///
     /// ```
     /// use catplan_io::pddl::load;
-    /// let domain = "(define (domain d)\n  (:predicates (p))\n  (:action a :effect (when (p) (p))))";
+    /// let domain = "(define (domain d)\n  (:predicates (p))\n  (:action a :effect (when (p) (when (p) (p)))))";
     /// let problem = "(define (problem q) (:domain d) (:init) (:goal (p)))";
     /// let err = load(domain, problem).unwrap_err();
     /// let text = err.render("d.pddl", domain);
-    /// assert!(text.starts_with("d.pddl:3:22: conditional effects (`when`) are not supported"), "{text}");
-    /// assert!(text.contains("\n  (:action a :effect (when (p) (p))))\n                     ^~~~~~~~~~~~~~\n"), "{text}");
+    /// assert!(text.starts_with("d.pddl:3:32: nested conditional effects (`when` inside `when`) are not supported"), "{text}");
+    /// assert!(text.contains("\n  (:action a :effect (when (p) (when (p) (p)))))\n                               ^~~~~~~~~~~~~~\n"), "{text}");
     /// ```
     pub fn render(&self, file_name: &str, src: &str) -> String {
         if self.line == 0 {

@@ -63,7 +63,7 @@ pub struct PddlTask {
 ///
 /// # Errors
 /// A [`PddlError`] at its place in one of the two texts: syntax errors, constructs outside the
-/// supported fragment (conditional effects, `forall`, disjunctions, numeric fluents, derived
+/// supported fragment (`forall`, nested conditional effects, disjunctions, numeric fluents, derived
 /// predicates, durative actions, ...), undeclared names and ill-typed arguments.
 pub fn load(domain_src: &str, problem_src: &str) -> Result<PddlTask, PddlError> {
     load_with(domain_src, problem_src, &LoadOptions::default())

@@ -1,13 +1,14 @@
 //! From the PDDL syntax tree to a checked task: types with their parents, objects with
 //! their types, predicates with their argument types, actions as conditions (atoms, negative
-//! conditions, equalities, `exists` variables) and effects, the initial state as ground atoms
-//! and the goal as a condition. Every construct outside the supported fragment (STRIPS, typing
-//! with `either`, negative preconditions, equality, constants, existential preconditions and
-//! goals, constant action costs) is refused here with its place.
+//! conditions, equalities, `exists` variables) and effects (with conditional effects over
+//! literals), the initial state as ground atoms and the goal as a condition. Every construct
+//! outside the supported fragment (STRIPS, typing with `either`, negative preconditions,
+//! equality, constants, existential preconditions and goals, conditional effects, constant
+//! action costs) is refused here with its place.
 
 use super::condition::{type_of, Decls, Reader};
 use super::error::{PddlError, PddlErrorKind, PddlFile};
-use catplan_pddl::{Atom, Domain, Effect, InitElement, Name, NumExpr, Problem, Span};
+use catplan_pddl::{Atom, Condition, Domain, Effect, InitElement, Name, NumExpr, Problem, Span};
 use std::collections::HashMap;
 
 /// A type; index 0 is `object`.
@@ -105,9 +106,26 @@ pub(crate) struct NAction {
     pub(crate) add: Vec<NAtom<NTerm>>,
     /// Deleted atoms, over the parameters and constants.
     pub(crate) del: Vec<NAtom<NTerm>>,
+    /// Its conditional effects, `(when c e)`.
+    pub(crate) when: Vec<NWhen>,
     /// The constant `(increase (total-cost) N)` of its effect, or 1.
     pub(crate) cost: f64,
     pub(crate) span: Span,
+}
+
+/// A conditional effect `(when c e)`: where the literals of `c` hold in the state the action
+/// is applied in, it adds and deletes the atoms of `e` too. All over the parameters and
+/// constants.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct NWhen {
+    /// Atoms of the condition.
+    pub(crate) pos: Vec<NAtom<NTerm>>,
+    /// Negated atoms of the condition.
+    pub(crate) neg: Vec<NAtom<NTerm>>,
+    /// Added atoms.
+    pub(crate) add: Vec<NAtom<NTerm>>,
+    /// Deleted atoms.
+    pub(crate) del: Vec<NAtom<NTerm>>,
 }
 
 /// A checked task.
@@ -165,7 +183,7 @@ impl Ctx<'_> {
             PddlErrorKind::Unsupported,
             span,
             format!(
-                "{what} are not supported (catplan imports STRIPS with typing, negative preconditions, equality, constants, existential preconditions and goals, and constant action costs)"
+                "{what} are not supported (catplan imports STRIPS with typing, negative preconditions, equality, constants, existential preconditions and goals, conditional effects, and constant action costs)"
             ),
         )
     }
@@ -320,17 +338,21 @@ fn read_action(
     if let Some(c) = &a.precondition {
         reader.read(c)?;
     }
-    let (mut add, mut del, mut cost) = (Vec::new(), Vec::new(), None);
+    let (mut add, mut del, mut cost, mut when) = (Vec::new(), Vec::new(), None, Vec::new());
     if let Some(e) = &a.effect {
-        let mut effs = Vec::new();
-        flatten_effect(dc, e, &mut effs, &mut cost)?;
-        for (at, positive) in effs {
-            let x = reader.atom(at, &[])?;
-            if positive {
-                add.push(x)
-            } else {
-                del.push(x)
+        let (mut effs, mut whens) = (Vec::new(), Vec::new());
+        flatten_effect(dc, e, &mut effs, &mut cost, Some(&mut whens))?;
+        (add, del) = effect_atoms(&reader, &effs)?;
+        for (c, e, span) in whens {
+            let mut w = NWhen::default();
+            when_literals(dc, &reader, c, &mut w)?;
+            let (mut effs, mut when_cost) = (Vec::new(), None);
+            flatten_effect(dc, e, &mut effs, &mut when_cost, None)?;
+            if when_cost.is_some() {
+                return Err(dc.unsupported(span, "action costs inside conditional effects"));
             }
+            (w.add, w.del) = effect_atoms(&reader, &effs)?;
+            when.push(w);
         }
     }
     let action = NAction {
@@ -339,10 +361,48 @@ fn read_action(
         cond: reader.cond,
         add,
         del,
+        when,
         cost: cost.unwrap_or(1.0),
         span: a.span,
     };
     Ok((action, cost.is_some()))
+}
+
+/// The added and the deleted atoms of flattened effects.
+type AddDel = (Vec<NAtom<NTerm>>, Vec<NAtom<NTerm>>);
+
+fn effect_atoms(reader: &Reader<'_>, effs: &[(&Atom, bool)]) -> Result<AddDel, PddlError> {
+    let (mut add, mut del) = (Vec::new(), Vec::new());
+    for &(at, positive) in effs {
+        let x = reader.atom(at, &[])?;
+        if positive {
+            add.push(x)
+        } else {
+            del.push(x)
+        }
+    }
+    Ok((add, del))
+}
+
+/// Reads the condition of a conditional effect: a conjunction of atoms and negated atoms.
+fn when_literals(c: &Ctx<'_>, reader: &Reader<'_>, cond: &Condition, w: &mut NWhen) -> Result<(), PddlError> {
+    match cond {
+        Condition::And { parts, .. } => parts.iter().try_for_each(|p| when_literals(c, reader, p, w)),
+        Condition::Atom(a) => {
+            w.pos.push(reader.atom(a, &[])?);
+            Ok(())
+        }
+        Condition::Not { condition, span } => match condition.as_ref() {
+            Condition::Atom(a) => {
+                w.neg.push(reader.atom(a, &[])?);
+                Ok(())
+            }
+            _ => Err(c.unsupported(*span, "conditions of conditional effects other than conjunctions of literals")),
+        },
+        other => {
+            Err(c.unsupported(other.span(), "conditions of conditional effects other than conjunctions of literals"))
+        }
+    }
 }
 
 /// The initial state's ground atoms, without repeats.
@@ -397,17 +457,22 @@ fn ancestors(types: &[NType]) -> Result<Vec<Vec<bool>>, usize> {
     Ok(out.into_iter().map(|a| a.expect("visited")).collect())
 }
 
-/// Flattens a conjunction of add and delete effects and one constant `total-cost` increase.
+/// The conditional effects of an effect, `(when c e)` as `(c, e, where)`.
+type Whens<'a> = Vec<(&'a Condition, &'a Effect, Span)>;
+
+/// Flattens a conjunction of add and delete effects, one constant `total-cost` increase and,
+/// where `whens` is given (not inside a conditional effect), conditional effects.
 fn flatten_effect<'a>(
     c: &Ctx<'_>,
     e: &'a Effect,
     out: &mut Vec<(&'a Atom, bool)>,
     cost: &mut Option<f64>,
+    mut whens: Option<&mut Whens<'a>>,
 ) -> Result<(), PddlError> {
     match e {
         Effect::And { parts, .. } => {
             for p in parts {
-                flatten_effect(c, p, out, cost)?;
+                flatten_effect(c, p, out, cost, whens.as_deref_mut())?;
             }
             Ok(())
         }
@@ -419,7 +484,13 @@ fn flatten_effect<'a>(
             out.push((atom, false));
             Ok(())
         }
-        Effect::When { span, .. } => Err(c.unsupported(*span, "conditional effects (`when`)")),
+        Effect::When { condition, effect, span } => match whens {
+            Some(w) => {
+                w.push((condition, effect, *span));
+                Ok(())
+            }
+            None => Err(c.unsupported(*span, "nested conditional effects (`when` inside `when`)")),
+        },
         Effect::Forall { span, .. } => Err(c.unsupported(*span, "universally quantified effects (`forall`)")),
         Effect::Numeric { op, target, value, span } => {
             let total = target.name.as_str() == "total-cost" && target.args.is_empty();

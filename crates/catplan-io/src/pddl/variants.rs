@@ -7,6 +7,7 @@
 //! becomes several rules:
 //!
 //! - one per choice of type for each `(either ...)` variable;
+//! - one per way the conditions of its conditional effects hold or fail (disjoint cases);
 //! - one per subset of the deleted atoms that are not preconditions, present (matched and
 //!   deleted) or absent (a negative condition, nothing to delete);
 //! - one per way of identifying variables that makes two precondition atoms, one of them
@@ -90,8 +91,18 @@ fn type_choices(task: &NTask, ai: usize, dsrc: &str) -> Result<Vec<Vec<usize>>, 
     Ok(choices)
 }
 
-/// The rule of action `ai` with the given type choice, before the variants of its deletes.
-fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Proto, Vec<(usize, usize)>) {
+/// A conditional effect over the rule's variables: its condition's atoms and negated atoms,
+/// and what it adds and deletes.
+struct When {
+    pos: Vec<NAtom<usize>>,
+    neg: Vec<NAtom<usize>>,
+    add: Vec<NAtom<usize>>,
+    del: Vec<NAtom<usize>>,
+}
+
+/// The rule of action `ai` with the given type choice, before the variants of its deletes,
+/// and its conditional effects.
+fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Proto, Vec<(usize, usize)>, Vec<When>) {
     let a = &task.actions[ai];
     let mut low = Lowering::new(task, &a.cond.vars, choice);
     let pre = low.atoms(&a.cond.pre);
@@ -100,18 +111,69 @@ fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Proto, Vec<(usize, 
     let eq = low.pairs(&a.cond.eq);
     let neq = low.pairs(&a.cond.neq);
     let neg = low.negs(&a.cond.neg, false);
+    let when = a
+        .when
+        .iter()
+        .map(|w| When {
+            pos: low.atoms(&w.pos),
+            neg: low.atoms(&w.neg),
+            add: low.atoms(&w.add),
+            del: low.atoms(&w.del),
+        })
+        .collect();
     let cond = Cond { vars: low.vars, pre, neg, neq };
     let p = Proto { action: ai, cond, param_vars: (0..a.arity).collect(), del, add, cost: a.cost, nacs: Vec::new() };
-    (p, eq)
+    (p, eq, when)
+}
+
+/// The rules of a rule with conditional effects: one per way each effect's condition holds or
+/// fails, the ways disjoint (for a condition `l1 ∧ … ∧ lk`: all hold, or `l1 … l(i-1)` hold and
+/// `li` fails, for each `i`), each with the effects whose conditions hold. Every state where
+/// the action applies is then the state of exactly one of them.
+fn condition_cases(p: Proto, when: &[When]) -> Vec<Proto> {
+    let mut out = vec![p];
+    for w in when {
+        let literals: Vec<(&NAtom<usize>, bool)> =
+            w.pos.iter().map(|a| (a, true)).chain(w.neg.iter().map(|a| (a, false))).collect();
+        let hold = |q: &mut Proto, atom: &NAtom<usize>, positive: bool| {
+            if positive {
+                q.cond.pre.push(atom.clone());
+            } else {
+                q.cond.neg.push(Neg::atom(atom.clone()));
+            }
+        };
+        let mut next = Vec::new();
+        for q in out {
+            let mut all = q.clone();
+            literals.iter().for_each(|&(a, positive)| hold(&mut all, a, positive));
+            all.add.extend(w.add.iter().cloned());
+            all.del.extend(w.del.iter().cloned());
+            next.push(all);
+            for (i, &(a, positive)) in literals.iter().enumerate() {
+                let mut fails = q.clone();
+                literals[..i].iter().for_each(|&(b, pb)| hold(&mut fails, b, pb));
+                hold(&mut fails, a, !positive);
+                next.push(fails);
+            }
+        }
+        out = next;
+        if out.len() > MAX_VARIANTS {
+            break;
+        }
+    }
+    out
 }
 
 /// The rules of one action.
 fn action_protos(task: &NTask, compat: &Compat, ai: usize, dsrc: &str) -> Result<Vec<Proto>, PddlError> {
     let mut out = Vec::new();
-    for choice in type_choices(task, ai, dsrc)? {
-        let (base, eq) = base_proto(task, ai, &choice);
+    let cases = type_choices(task, ai, dsrc)?.into_iter().flat_map(|choice| {
+        let (base, eq, when) = base_proto(task, ai, &choice);
+        condition_cases(base, &when).into_iter().map(move |case| (case, eq.clone()))
+    });
+    for (case, eq) in cases {
         // Positive equalities merge variables.
-        let Some(base) = merge(task, compat, &base, &eq) else { continue };
+        let Some(base) = merge(task, compat, &case, &eq) else { continue };
         // Deletes of atoms that are not preconditions: present (deleted) or absent.
         let extra: Vec<NAtom<usize>> = base.del.iter().filter(|d| !base.cond.pre.contains(d)).cloned().collect();
         if extra.len() > 8 {
