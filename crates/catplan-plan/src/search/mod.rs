@@ -252,11 +252,31 @@ pub fn plan_with_progress(
         _ => config.heuristic,
     };
     let budget = Budget::new(&config.limits);
-    let ground = ground_task(problem, config, heuristic);
-    if let (Some(task), Algorithm::Bfs) = (&ground, config.algorithm) {
-        return crate::ground::bfs(problem, config, task, budget, progress);
+    if heuristic == HeuristicKind::Blind {
+        let mut ground = ground_task(problem, config, heuristic);
+        if let (Some(task), Algorithm::Bfs) = (&ground, config.algorithm) {
+            return crate::ground::bfs(problem, config, task, budget, progress);
+        }
+        let engine = Engine::new(problem, config, heuristic, &mut || ground.take(), budget, progress)?;
+        return run(engine);
     }
-    let mut engine = Engine::new(problem, config, heuristic, ground, budget, progress)?;
+    // Ground the problem on a second thread while the relaxation is built on this one.
+    std::thread::scope(|scope| {
+        let worker = std::thread::Builder::new().spawn_scoped(scope, || ground_task(problem, config, heuristic));
+        // (If no thread can be started, the grounding runs here, after the relaxation.)
+        let mut worker = Some(worker);
+        let mut join = || match worker.take() {
+            Some(Ok(handle)) => handle.join().ok().flatten(),
+            _ => ground_task(problem, config, heuristic),
+        };
+        let engine = Engine::new(problem, config, heuristic, &mut join, budget, progress)?;
+        run(engine)
+    })
+}
+
+/// Runs the search the engine was made for and turns its outcome into a result.
+fn run(mut engine: Engine<'_, '_>) -> Result<SearchResult, PlanError> {
+    let config = engine.config;
     let outcome = match config.algorithm {
         Algorithm::Bfs => bfs::search(&mut engine),
         Algorithm::LazyGbfs => lazy::search(&mut engine),
@@ -336,7 +356,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         problem: &'p Problem,
         config: &'c SearchConfig,
         heuristic: HeuristicKind,
-        ground: Option<GroundTask>,
+        ground: &mut dyn FnMut() -> Option<GroundTask>,
         budget: Budget,
         progress: &'c mut dyn FnMut(&Progress),
     ) -> Result<Engine<'p, 'c>, PlanError> {
@@ -358,7 +378,7 @@ impl<'p, 'c> Engine<'p, 'c> {
             closed: false,
         }];
         debug_assert_eq!(root, 0);
-        let ground = ground.map(|task| GroundSpace::new(task, heuristic.relaxation(), &problem.rules));
+        let ground = ground().map(|task| GroundSpace::new(task, heuristic.relaxation(), &problem.rules));
         let stats = Stats {
             relaxed_size: heuristic.relaxation().map(|r| r.size()),
             ground_actions: ground.as_ref().map(|g| g.task.n_actions() as u64),
