@@ -44,4 +44,8 @@ pub struct Stats {
     /// of facts; see [`SearchConfig::ground`](crate::SearchConfig::ground)).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ground_actions: Option<u64>,
+    /// Landmarks the lazy greedy search counted, once it did (see
+    /// [`SearchConfig::landmarks_after`](crate::SearchConfig::landmarks_after)).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub landmarks: Option<u64>,
 }

@@ -108,6 +108,10 @@ pub struct PlanArgs {
     /// delete facts about named elements, as PDDL's do; there states are bit sets of facts).
     #[arg(long)]
     pub no_ground: bool,
+    /// In lazy-gbfs with a relaxed heuristic, never add the landmark count (by default it joins
+    /// the first estimate after 10,000 expansions without a plan).
+    #[arg(long)]
+    pub no_landmarks: bool,
     /// Do not identify states up to isomorphism (compare exact ids instead).
     #[arg(long)]
     pub no_iso: bool,

@@ -12,6 +12,7 @@
 
 mod blind;
 mod goalcount;
+pub(crate) mod landmarks;
 pub(crate) mod relaxed;
 
 pub use relaxed::RelaxError;

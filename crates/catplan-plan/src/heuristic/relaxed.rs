@@ -800,6 +800,87 @@ impl Relaxation {
         (h, preferred)
     }
 
+    /// The facts every relaxed plan from the initial state reaches on its way to the goal
+    /// (Zhu and Givan's label propagation: a fact's label is itself and what every action
+    /// adding it needs, intersected over those actions, until nothing changes), except the
+    /// goal fact itself and negated facts. A relaxed plan exists for every real plan, so these
+    /// are landmarks of the real problem too.
+    pub(crate) fn landmark_facts(&self) -> Vec<u32> {
+        let n = self.n_facts;
+        let mut label: Vec<Option<Vec<u32>>> = vec![None; n];
+        for col in &self.init_facts {
+            for &f in col.iter().filter(|&&f| f != UNKNOWN_FACT) {
+                label[f as usize] = Some(vec![f]);
+            }
+        }
+        let init_has = |label: &[Option<Vec<u32>>], f: u32| label[f as usize].is_some();
+        for &(f, nf) in &self.negated {
+            if !init_has(&label, f) {
+                label[nf as usize] = Some(vec![nf]);
+            }
+        }
+        for &a in &self.no_pre {
+            for &g in self.adds(a as usize) {
+                label[g as usize] = Some(vec![g]);
+            }
+        }
+        let mut changed = true;
+        while changed {
+            changed = false;
+            for a in 0..self.n_pre.len() {
+                let pre = self.pre.row(a);
+                if pre.is_empty() || pre.iter().any(|&p| label[p as usize].is_none()) {
+                    continue;
+                }
+                let mut needs: Vec<u32> =
+                    pre.iter().flat_map(|&p| label[p as usize].iter().flatten().copied()).collect();
+                needs.sort_unstable();
+                needs.dedup();
+                for &g in self.adds(a) {
+                    let next: Vec<u32> = match &label[g as usize] {
+                        None => {
+                            let mut v = needs.clone();
+                            if let Err(i) = v.binary_search(&g) {
+                                v.insert(i, g);
+                            }
+                            v
+                        }
+                        Some(old) => {
+                            old.iter().copied().filter(|&x| x == g || needs.binary_search(&x).is_ok()).collect()
+                        }
+                    };
+                    if label[g as usize].as_ref().map_or(true, |old| old.len() != next.len()) {
+                        label[g as usize] = Some(next);
+                        changed = true;
+                    }
+                }
+            }
+        }
+        let negated: FxHashSet<u32> = self.negated.iter().map(|&(_, nf)| nf).collect();
+        let mut out = label[self.goal_fact as usize].clone().unwrap_or_default();
+        out.retain(|&f| f != self.goal_fact && !negated.contains(&f) && !self.always[f as usize]);
+        out
+    }
+
+    /// The facts a ground action adds.
+    pub(crate) fn adds(&self, a: usize) -> &[u32] {
+        &self.add[self.slots[a].add_start as usize..self.slots[a + 1].add_start as usize]
+    }
+
+    /// The facts that every goal action needs (the goal's facts common to all its matches).
+    pub(crate) fn goal_facts(&self) -> Vec<u32> {
+        let goal_actions = self.costs.first_goal..self.n_pre.len();
+        let mut common: Option<Vec<u32>> = None;
+        for a in goal_actions {
+            let pre = self.pre.row(a);
+            common = Some(match common {
+                None => pre.to_vec(),
+                Some(c) => c.into_iter().filter(|f| pre.contains(f)).collect(),
+            });
+        }
+        common.unwrap_or_default()
+    }
+
     /// The Dijkstra-like sweep from a state's facts, up to the goal: fills `cost` and
     /// `achiever`. Facts are reached in order of cost, so the last precondition an action
     /// reaches is its costliest: hmax takes that one, hadd and hFF (`ADD`) sum them all.

@@ -8,7 +8,9 @@
 //! boosted: taken the next [`BOOST`] times. With
 //! [`SearchConfig::alternate`](super::SearchConfig::alternate) a relaxed heuristic whose
 //! relaxation keeps negative conditions gives two estimates: the relaxed plan without them,
-//! and the sum of that and the relaxed plan with them.
+//! and the sum of that and the relaxed plan with them. A search that runs long adds LAMA's
+//! landmark count to the first estimate and prefers successors that reach a new landmark
+//! ([`SearchConfig::landmarks_after`](super::SearchConfig::landmarks_after)).
 
 use super::{Engine, Outcome};
 use crate::store::{Lookup, StateId};
@@ -147,19 +149,25 @@ fn expand(e: &mut Engine<'_, '_>, id: StateId, plain: bool, ops: &mut Vec<Op>, q
         return false;
     }
     let mut preferred: FxHashSet<u32> = ev.preferred.into_iter().collect();
-    let hs = if plain {
+    let mut hs = if plain {
         let without = e.evaluate_plain(id, q.use_pref);
         preferred.extend(without.preferred);
         vec![without.h, without.h + ev.h]
     } else {
         vec![ev.h]
     };
+    let landmarks = e.config.landmarks_after.is_some_and(|n| e.stats.expanded >= n) && e.start_landmarks();
+    if landmarks {
+        hs[0] += e.evaluate_landmarks(id);
+    }
     e.nodes[id as usize].closed = true;
     e.stats.expanded += 1;
     e.tick(id, q.len());
     q.progress(&hs);
     for (rule, images) in e.matches(id) {
-        let is_pref = q.use_pref && e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a));
+        let is_pref = q.use_pref
+            && (e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a))
+                || landmarks && e.reaches_new_landmark(id, rule, &images));
         let seq = ops.len() as u64;
         ops.push(Op { parent: id, rule, images, done: false });
         q.push(&hs, seq, is_pref);

@@ -15,6 +15,7 @@ mod lazy;
 
 use crate::goal::GoalChecker;
 use crate::ground::{GroundSpace, GroundTask};
+use crate::heuristic::landmarks::{Landmarks, Reached};
 use crate::heuristic::relaxed::FactCols;
 use crate::heuristic::{Evaluation, Heuristic, HeuristicKind, RelaxError};
 use crate::limits::{Budget, LimitKind, Limits};
@@ -109,6 +110,16 @@ pub struct SearchConfig {
     /// item down before the next) guides Taskography v3 and v4, where the plain estimate
     /// plateaus; alone it misleads v2's greedy descent, where the plain estimate does not.
     pub alternate: bool,
+    /// In the lazy greedy search with a relaxed heuristic, once it has expanded this many
+    /// states without reaching the goal, add LAMA's landmark count to the first estimate: facts
+    /// every plan reaches, counted as not reached yet on the path to a state, or reached but
+    /// needed again by the goal (see `heuristic/landmarks.rs`). It finds what the delete
+    /// relaxation misses where one item cannot serve two goals (Taskography v4: two bowls
+    /// wanted, one bowl taken back out of the first receptacle). Default `Some(10_000)`:
+    /// searches the relaxed plan guides well end before (Taskography v2 and v3 in under 1,000
+    /// expansions, v4's harder problems in about 9,000), and counting from the start finds the
+    /// same problems with plans a third longer; `None`: never.
+    pub landmarks_after: Option<u64>,
     /// How states are identified (default: up to isomorphism).
     pub dedupe: Dedupe,
     /// Run breadth-first search on the problem's ground form where it has one (rules that
@@ -131,6 +142,7 @@ impl Default for SearchConfig {
             depth_bound: 20,
             preferred_operators: true,
             alternate: true,
+            landmarks_after: Some(10_000),
             dedupe: Dedupe::Isomorphism,
             ground: true,
             limits: Limits::default(),
@@ -349,6 +361,10 @@ pub(crate) struct Engine<'p, 'c> {
     pinned: FxHashSet<Arc<str>>,
     /// The ground form, when the states live there instead of in `store`.
     ground: Option<GroundSpace>,
+    /// The problem's landmarks, once the search counts them, and per stored state those its
+    /// path reached (once evaluated with them).
+    landmarks: Option<Landmarks>,
+    reached: Vec<Option<Reached>>,
 }
 
 impl<'p, 'c> Engine<'p, 'c> {
@@ -398,6 +414,8 @@ impl<'p, 'c> Engine<'p, 'c> {
             progress,
             pinned,
             ground,
+            landmarks: None,
+            reached: vec![None],
         })
     }
 
@@ -515,6 +533,7 @@ impl<'p, 'c> Engine<'p, 'c> {
                     closed: false,
                 });
                 self.facts.push(facts);
+                self.reached.push(None);
                 self.stats.max_depth = self.stats.max_depth.max(depth);
             }
             Lookup::Duplicate { exact, .. } => {
@@ -565,6 +584,40 @@ impl<'p, 'c> Engine<'p, 'c> {
         self.heuristic.evaluate(&self.goal, x, facts, want_preferred, false)
     }
 
+    /// Starts counting landmarks (once): finds them in the relaxation. Whether there are any.
+    pub(crate) fn start_landmarks(&mut self) -> bool {
+        if self.landmarks.is_none() {
+            self.landmarks = self.heuristic.relaxation().and_then(Landmarks::new);
+            self.stats.landmarks = self.landmarks.as_ref().map(|l| l.len() as u64);
+        }
+        self.landmarks.is_some()
+    }
+
+    /// The landmark count at a stored state (0 before [`Engine::start_landmarks`]); records
+    /// the landmarks its path reached: its parent's, if counted, and those it holds.
+    pub(crate) fn evaluate_landmarks(&mut self, id: StateId) -> f64 {
+        let Some(lm) = &self.landmarks else { return 0.0 };
+        let ground_facts = self.ground.as_ref().and_then(|g| g.facts(id));
+        let on_ground = self.ground.is_some();
+        let (_, facts) = state_and_facts(&self.store, &self.facts, on_ground, id, ground_facts.as_ref());
+        let Some(facts) = facts else { return 0.0 };
+        let parent = self.nodes[id as usize].parent;
+        let from = self.reached.get(parent as usize).and_then(|r| r.as_deref());
+        let (reached, h) = lm.evaluate(from, facts);
+        self.reached[id as usize] = Some(reached);
+        h
+    }
+
+    /// Whether a successor's ground action adds a landmark its parent's path has not reached.
+    pub(crate) fn reaches_new_landmark(&self, parent: StateId, rule: usize, images: &[Part]) -> bool {
+        let (Some(lm), Some(relax), Some(reached)) =
+            (&self.landmarks, self.heuristic.relaxation(), &self.reached[parent as usize])
+        else {
+            return false;
+        };
+        self.action_of(parent, rule, images).is_some_and(|a| lm.reaches_new(relax, a, reached))
+    }
+
     /// The ground action of a successor, for preferred operators.
     pub(crate) fn action_of(&self, parent: StateId, rule: usize, images: &[Part]) -> Option<u32> {
         if let Some(g) = &self.ground {
@@ -589,7 +642,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         fill_times(&mut self.stats, &self.budget);
         // Freeing millions of stored states takes a noticeable share of a search's time;
         // nobody waits for it (a program that exits right away does not free them at all).
-        let garbage = (self.store, self.nodes, self.facts, self.ground);
+        let garbage = (self.store, self.nodes, self.facts, self.ground, self.reached);
         // (If no thread can be started, the closure and the states are dropped right here.)
         let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
         Ok(SearchResult::new(status, limit, plan, self.stats))
