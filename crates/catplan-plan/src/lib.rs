@@ -77,7 +77,9 @@ pub use heuristic::{HeuristicKind, RelaxError};
 pub use limits::{LimitKind, Limits};
 pub use plan::{parse_plan, Bindings, ParsePlanError, Plan, PlanStep};
 pub use problem::{name_implied_parts, Forbid, Goal, Pin, Problem, ProblemError};
-pub use search::{plan, plan_with_progress, Algorithm, PlanError, Progress, SearchConfig, SearchResult, Status};
+pub use search::{
+    plan, plan_with_progress, Algorithm, PlanError, Progress, SearchConfig, SearchResult, Status, LANDMARKS_AFTER,
+};
 pub use stats::Stats;
 pub use store::{Dedupe, Lookup, StateId, StateStore};
 pub use successor::Successors;

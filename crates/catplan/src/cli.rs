@@ -108,8 +108,11 @@ pub struct PlanArgs {
     /// delete facts about named elements, as PDDL's do; there states are bit sets of facts).
     #[arg(long)]
     pub no_ground: bool,
-    /// In lazy-gbfs with a relaxed heuristic, never add the landmark count (by default it joins
-    /// the first estimate after 10,000 expansions without a plan).
+    /// In lazy-gbfs with a relaxed heuristic, add the landmark count to the first estimate
+    /// once this many states are expanded without a plan (0: from the start).
+    #[arg(long, value_name = "N", default_value_t = catplan_plan::LANDMARKS_AFTER, conflicts_with = "no_landmarks")]
+    pub landmarks_after: u64,
+    /// In lazy-gbfs with a relaxed heuristic, never add the landmark count.
     #[arg(long)]
     pub no_landmarks: bool,
     /// Do not identify states up to isomorphism (compare exact ids instead).

@@ -108,3 +108,25 @@ fn the_search_runs_on_the_ground_form_unless_told_not_to() {
     assert_eq!(code, 0);
     assert!(err.contains("on the ground form ("), "{err}");
 }
+
+#[test]
+fn landmarks_join_when_told() {
+    // Lazy GBFS with hFF on 4 blocks: `--landmarks-after 0` counts landmarks from the first
+    // expansion (the stats say how many), the default threshold is never reached on so small a
+    // problem, and `--no-landmarks` with a threshold is a usage error.
+    let (d, p) = (format!("{BW}/domain.pddl"), format!("{BW}/p02-4blocks.pddl"));
+    let run = |extra: &[&str]| {
+        let mut args = vec!["plan", "--pddl", &d, &p, "--search", "lazy-gbfs", "--heuristic", "hff", "--json"];
+        args.extend_from_slice(extra);
+        let (code, out, err) = catplan(&args);
+        assert_eq!(code, 0, "{err}");
+        serde_json::from_str::<serde_json::Value>(&out).unwrap()
+    };
+    let from_start = run(&["--landmarks-after", "0"]);
+    assert!(from_start["stats"]["landmarks"].as_u64().is_some_and(|n| n > 0), "{from_start}");
+    assert_eq!(from_start["status"], "solved");
+    assert!(run(&[])["stats"].get("landmarks").is_none());
+    let (code, _, err) = catplan(&["plan", "--pddl", &d, &p, "--landmarks-after", "5", "--no-landmarks"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("cannot be used with"), "{err}");
+}

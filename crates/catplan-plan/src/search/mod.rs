@@ -89,6 +89,10 @@ impl std::str::FromStr for Algorithm {
     }
 }
 
+/// How many expansions the lazy greedy search makes without a plan before it adds the
+/// landmark count (the default of [`SearchConfig::landmarks_after`]).
+pub const LANDMARKS_AFTER: u64 = 10_000;
+
 /// How to search.
 #[derive(Clone, Debug)]
 pub struct SearchConfig {
@@ -115,10 +119,11 @@ pub struct SearchConfig {
     /// every plan reaches, counted as not reached yet on the path to a state, or reached but
     /// needed again by the goal (see `heuristic/landmarks.rs`). It finds what the delete
     /// relaxation misses where one item cannot serve two goals (Taskography v4: two bowls
-    /// wanted, one bowl taken back out of the first receptacle). Default `Some(10_000)`:
-    /// searches the relaxed plan guides well end before (Taskography v2 and v3 in under 1,000
-    /// expansions, v4's harder problems in about 9,000), and counting from the start finds the
-    /// same problems with plans a third longer; `None`: never.
+    /// wanted, one bowl taken back out of the first receptacle). Default
+    /// `Some(LANDMARKS_AFTER)` ([`LANDMARKS_AFTER`] = 10,000): searches the relaxed plan
+    /// guides well end before (Taskography v2 and v3 in under 1,000 expansions, v4's harder
+    /// problems in about 9,000), and counting from the start finds the same problems with plans
+    /// a third longer; `None`: never.
     pub landmarks_after: Option<u64>,
     /// How states are identified (default: up to isomorphism).
     pub dedupe: Dedupe,
@@ -142,7 +147,7 @@ impl Default for SearchConfig {
             depth_bound: 20,
             preferred_operators: true,
             alternate: true,
-            landmarks_after: Some(10_000),
+            landmarks_after: Some(LANDMARKS_AFTER),
             dedupe: Dedupe::Isomorphism,
             ground: true,
             limits: Limits::default(),

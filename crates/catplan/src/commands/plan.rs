@@ -87,9 +87,7 @@ fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
     c.preferred_operators = !a.no_preferred;
     c.alternate = !a.no_alternate;
     c.ground = !a.no_ground;
-    if a.no_landmarks {
-        c.landmarks_after = None;
-    }
+    c.landmarks_after = (!a.no_landmarks).then_some(a.landmarks_after);
     c.dedupe = if a.no_iso { Dedupe::Exact } else { Dedupe::Isomorphism };
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = cancel.clone();
