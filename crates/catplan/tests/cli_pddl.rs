@@ -67,6 +67,18 @@ fn the_kitchen_exports_as_a_pddl_domain_and_problem() {
     // The classical encoding has the slices only as facts of the loaf: the implicit effect is
     // lost, which the README explains.
     assert!(problem.contains("(slice_of s0 bread)") && problem.contains("(:goal"), "{problem}");
+    // The README shows the exported `move` action as it is (comments and layout aside).
+    let readme = std::fs::read_to_string(format!("{ROOT}/README.md")).unwrap();
+    let shown = readme.split("```lisp\n").nth(1).and_then(|b| b.split("```").next()).expect("a lisp block");
+    let words = |t: &str, comment: char| {
+        let text = t.lines().map(|l| l.split(comment).next().unwrap()).collect::<Vec<_>>().join(" ");
+        text.split_whitespace().collect::<Vec<_>>().join(" ")
+    };
+    assert!(words(&domain, ';').contains(&words(shown, ';')), "README:\n{shown}\nexported:\n{domain}");
+    // ... beside the rule it comes from, as `kitchen.cat` has it.
+    let rule = readme.split("```\nrule move").nth(1).and_then(|b| b.split("```").next()).expect("the rule");
+    let cat = std::fs::read_to_string(format!("{ROOT}/examples/kitchen/kitchen.cat")).unwrap();
+    assert!(words(&cat, '#').contains(&words(&format!("rule move{rule}"), '#')), "README:\n{rule}");
     let (code, out, _) = catplan(&["export", "examples/kitchen/kitchen.cat", "start", "--to", "pddl"]);
     assert_eq!(code, 1, "{out}");
 }
