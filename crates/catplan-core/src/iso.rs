@@ -166,6 +166,11 @@ fn mix(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// Whether a colouring tells every part of each type apart (then no symmetry keeps it).
+pub fn is_discrete(col: &Colours) -> bool {
+    count_classes(col) == col.iter().map(Vec::len).sum::<usize>()
+}
+
 fn count_classes(col: &Colours) -> usize {
     col.iter()
         .map(|c| {

@@ -589,10 +589,16 @@ impl CompiledRule<'_> {
         x: &CSet,
         f: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
-        self.plan.run(x, &[], None, &mut |a: &Assignment<'_>| match self.first_violation_but_nacs(x, a) {
-            None => f(a),
-            Some(_) => ControlFlow::Continue(()),
+        self.plan.run(x, &[], None, &mut |a: &Assignment<'_>| match self.is_match_but_nacs(x, a) {
+            true => f(a),
+            false => ControlFlow::Continue(()),
         })
+    }
+
+    /// Whether a homomorphism `a: L -> x` meets the gluing conditions, attribute conflicts and
+    /// guards (NACs not checked).
+    pub fn is_match_but_nacs(&self, x: &CSet, a: &Assignment<'_>) -> bool {
+        self.first_violation_but_nacs(x, a).is_none()
     }
 
     fn search(

@@ -1,7 +1,8 @@
 //! What a ground action does to a state (a bit set of fluents): when it applies, what it
 //! leads to, and when the goal holds.
 
-use super::{has_bit, set_bit, GroundTask};
+use super::GroundTask;
+use crate::bits::{clear_bit, has_bit, set_bit};
 
 impl GroundTask {
     /// Whether every fluent of `facts` holds in `state`.
@@ -23,6 +24,8 @@ impl GroundTask {
     /// Calls `f` with each action applicable in `state`: those filed under a fluent it holds,
     /// and those without fluent preconditions.
     pub(crate) fn for_each_applicable(&self, state: &[u64], f: &mut dyn FnMut(usize) -> bool) -> bool {
+        // The set bits by hand rather than by `bits::ones`: this is breadth-first search's
+        // inner loop, and the iterator measured a few percent slower here.
         for (w, &word) in state.iter().enumerate() {
             let mut bits = word;
             while bits != 0 {
@@ -42,7 +45,7 @@ impl GroundTask {
     pub(crate) fn apply(&self, state: &[u64], a: usize, out: &mut [u64]) {
         out.copy_from_slice(state);
         for &f in self.del.row(a) {
-            out[(f / 64) as usize] &= !(1 << (f % 64));
+            clear_bit(out, f);
         }
         for &f in self.add.row(a) {
             set_bit(out, f);

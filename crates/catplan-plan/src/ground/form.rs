@@ -2,7 +2,7 @@
 //! without symmetries (see the [module documentation](super)).
 
 use crate::problem::Problem;
-use catplan_core::iso::colours;
+use catplan_core::iso::{colours, is_discrete};
 use catplan_core::{CSet, HomId, ObId, Rule};
 
 /// Per object type, its legs if it is a fact type.
@@ -90,9 +90,5 @@ fn frame_is_rigid(init: &CSet, legs: &[Option<Vec<HomId>>]) -> bool {
             frame.set_attr(p, a, init.attr(p, a).clone());
         }
     }
-    colours(&frame, true).iter().all(|c| {
-        let mut sorted = c.clone();
-        sorted.sort_unstable();
-        sorted.windows(2).all(|w| w[0] != w[1])
-    })
+    is_discrete(&colours(&frame, true))
 }

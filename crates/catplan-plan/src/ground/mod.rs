@@ -40,6 +40,7 @@ pub(crate) use replay::replay;
 pub(crate) use search::bfs;
 pub(crate) use space::GroundSpace;
 
+use crate::bits::set_bit;
 use crate::goal::GoalChecker;
 use crate::problem::Problem;
 use crate::replay::keep_labels;
@@ -244,14 +245,4 @@ impl GroundTask {
     pub(crate) fn n_actions(&self) -> usize {
         self.rule_of.len()
     }
-}
-
-/// Sets bit `i`.
-pub(crate) fn set_bit(bits: &mut [u64], i: u32) {
-    bits[(i / 64) as usize] |= 1 << (i % 64);
-}
-
-/// Whether bit `i` is set.
-pub(crate) fn has_bit(bits: &[u64], i: u32) -> bool {
-    bits[(i / 64) as usize] >> (i % 64) & 1 == 1
 }

@@ -160,13 +160,13 @@ pub(super) fn reach(
             let flow = match from {
                 None => c.for_each_match_ignoring_nacs(&uni.u, &mut keep),
                 Some(k) => {
-                    let (u, rule) = (&uni.u, &rules[i]);
+                    let u = &uni.u;
                     let seeds = uni.parts[k..].iter().flat_map(|&(o, p)| {
                         seeded[i].iter().filter(move |(so, ..)| *so == o).map(move |(.., plan)| (plan, p))
                     });
                     seeds
                         .map(|(plan, p)| {
-                            plan.run(u, &[p], None, &mut |a| match valid(rule, u, a) {
+                            plan.run(u, &[p], None, &mut |a| match c.is_match_but_nacs(u, a) {
                                 true => keep(a),
                                 false => ControlFlow::Continue(()),
                             })
@@ -179,10 +179,7 @@ pub(super) fn reach(
                 return Err("more ground actions than the cap");
             }
             for (_, images) in &found[start..] {
-                for (o, kept) in &creations[i] {
-                    let targets: Vec<Part> = kept.iter().map(|&(c, x)| succ.image(i, images, c, x)).collect();
-                    uni.find_or_add(*o, &targets);
-                }
+                add_created(uni, succ, i, images, &creations[i]);
             }
             if uni.n_facts > MAX_FACTS {
                 return Err("more ground facts than the cap");
@@ -207,21 +204,26 @@ pub(super) fn reach(
                     }
                 }
             }
-            let add = creations[i]
-                .iter()
-                .map(|(o, kept)| {
-                    let targets: Vec<Part> = kept.iter().map(|&(c, x)| succ.image(i, &images, c, x)).collect();
-                    uni.find_or_add(*o, &targets)
-                })
-                .collect();
+            let add = add_created(uni, succ, i, &images, &creations[i]);
             RawAction { rule, images, pre, del, add }
         })
         .collect())
 }
 
-/// Whether a homomorphism `L -> u` meets the gluing conditions and glues no attribute values
-/// apart (the rule has no guards: [`super::form::rule_obstacle`]).
-fn valid(rule: &Rule, u: &CSet, a: &Assignment<'_>) -> bool {
-    let at = |o, p| a.get(o, p);
-    rule.gluing_violations(u, &at).is_empty() && rule.attr_conflict(&at, &|t, i| a.var(t, i).cloned()).is_none()
+/// The facts ground action `images` of rule `i` adds (`creations`: the rule's), added to the
+/// universe where missing.
+fn add_created(
+    uni: &mut Universe,
+    succ: &Successors<'_>,
+    i: usize,
+    images: &[Part],
+    creations: &[(ObId, Vec<(ObId, Part)>)],
+) -> Vec<u32> {
+    creations
+        .iter()
+        .map(|(o, kept)| {
+            let targets: Vec<Part> = kept.iter().map(|&(c, x)| succ.image(i, images, c, x)).collect();
+            uni.find_or_add(*o, &targets)
+        })
+        .collect()
 }

@@ -5,6 +5,7 @@
 
 use super::table::StateTable;
 use super::GroundTask;
+use crate::bits::ones;
 use crate::heuristic::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
 use crate::store::{Lookup, StateId};
 use catplan_core::{ObId, Part, Rule};
@@ -86,13 +87,7 @@ impl GroundSpace {
     pub(crate) fn facts(&self, id: StateId) -> Option<FactCols> {
         let r = self.relaxed.as_ref()?;
         let mut col = r.always.clone();
-        for (w, &word) in self.states.get(id).iter().enumerate() {
-            let mut bits = word;
-            while bits != 0 {
-                col.push(r.fluent[w * 64 + bits.trailing_zeros() as usize]);
-                bits &= bits - 1;
-            }
-        }
+        col.extend(ones(self.states.get(id)).map(|f| r.fluent[f]));
         let mut facts = r.frame.clone();
         facts.push(Arc::new(col));
         Some(facts)

@@ -16,6 +16,11 @@ impl std::fmt::Debug for StateTable {
     }
 }
 
+/// State `id` of the packed states `data`, `words` words each.
+fn slot(data: &[u64], words: usize, id: u32) -> &[u64] {
+    &data[id as usize * words..(id as usize + 1) * words]
+}
+
 /// A hash of a state's words (FxHash's multiply-rotate, one step per word).
 fn hash(state: &[u64]) -> u64 {
     const K: u64 = 0xf135_7aea_2e62_a9c5;
@@ -35,7 +40,7 @@ impl StateTable {
 
     /// A stored state.
     pub(crate) fn get(&self, id: u32) -> &[u64] {
-        &self.data[id as usize * self.words..(id as usize + 1) * self.words]
+        slot(&self.data, self.words, id)
     }
 
     /// The bytes the states take.
@@ -45,16 +50,14 @@ impl StateTable {
 
     /// Stores `state` unless it is stored; returns its id and whether it is new.
     pub(crate) fn insert(&mut self, state: &[u64]) -> (u32, bool) {
-        let (words, data) = (self.words, &self.data);
-        let at = |id: u32| &data[id as usize * words..(id as usize + 1) * words];
         let h = hash(state);
-        if let Some(&id) = self.table.find(h, |&id| at(id) == state) {
+        if let Some(&id) = self.table.find(h, |&id| slot(&self.data, self.words, id) == state) {
             return (id, false);
         }
         let id = self.table.len() as u32;
         self.data.extend_from_slice(state);
         let (words, data) = (self.words, &self.data);
-        self.table.insert_unique(h, id, |&id| hash(&data[id as usize * words..(id as usize + 1) * words]));
+        self.table.insert_unique(h, id, |&id| hash(slot(data, words, id)));
         (id, true)
     }
 }

@@ -6,6 +6,7 @@
 //! vase) still counts as reached: counting only what holds now would punish progress.
 
 use super::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
+use crate::bits::{has_bit, set_bit};
 
 /// The landmarks of a problem, numbered, with what the count needs of them.
 #[derive(Clone, Debug)]
@@ -32,13 +33,15 @@ impl Landmarks {
             number[f as usize] = i as u32;
         }
         let n = facts.len();
-        let mut goal = vec![0u64; n.div_ceil(64)].into_boxed_slice();
-        for f in relax.goal_facts() {
-            if let Some(&i) = number.get(f as usize).filter(|&&i| i != u32::MAX) {
-                goal[i as usize / 64] |= 1 << (i % 64);
-            }
-        }
-        Some(Landmarks { number, n, goal })
+        let mut landmarks = Landmarks { number, n, goal: vec![0u64; n.div_ceil(64)].into_boxed_slice() };
+        let goal: Vec<u32> = relax.goal_facts().into_iter().filter_map(|f| landmarks.index(f)).collect();
+        goal.into_iter().for_each(|i| set_bit(&mut landmarks.goal, i));
+        Some(landmarks)
+    }
+
+    /// The landmark number of a relaxed fact, if it is a landmark.
+    fn index(&self, f: u32) -> Option<u32> {
+        self.number.get(f as usize).copied().filter(|&i| i != u32::MAX)
     }
 
     /// The number of landmarks.
@@ -50,11 +53,10 @@ impl Landmarks {
     fn holding(&self, facts: &FactCols) -> Reached {
         let mut now = vec![0u64; self.n.div_ceil(64)].into_boxed_slice();
         for col in facts {
-            for &f in col.iter().filter(|&&f| f != UNKNOWN_FACT) {
-                if let Some(&i) = self.number.get(f as usize).filter(|&&i| i != u32::MAX) {
-                    now[i as usize / 64] |= 1 << (i % 64);
-                }
-            }
+            col.iter()
+                .filter(|&&f| f != UNKNOWN_FACT)
+                .filter_map(|&f| self.index(f))
+                .for_each(|i| set_bit(&mut now, i));
         }
         now
     }
@@ -80,9 +82,6 @@ impl Landmarks {
     /// Whether a relaxed action adds a landmark not reached yet (LAMA's preferred operators of
     /// the landmark count).
     pub(crate) fn reaches_new(&self, relax: &Relaxation, action: u32, reached: &[u64]) -> bool {
-        relax.adds(action as usize).iter().any(|&f| match self.number.get(f as usize) {
-            Some(&i) if i != u32::MAX => reached[i as usize / 64] >> (i % 64) & 1 == 0,
-            _ => false,
-        })
+        relax.adds(action as usize).iter().any(|&f| self.index(f).is_some_and(|i| !has_bit(reached, i)))
     }
 }

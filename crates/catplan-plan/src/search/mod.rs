@@ -28,6 +28,7 @@ use crate::successor::Successors;
 use catplan_core::{CSet, Morphism, Part, Rewritten};
 use rustc_hash::FxHashSet;
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -568,10 +569,8 @@ impl<'p, 'c> Engine<'p, 'c> {
         if !n.h.is_nan() && !want_preferred {
             return Evaluation { h: n.h, preferred: Vec::new() };
         }
-        let ground_facts = self.ground.as_ref().and_then(|g| g.facts(id));
-        let on_ground = self.ground.is_some();
-        let (x, facts) = state_and_facts(&self.store, &self.facts, on_ground, id, ground_facts.as_ref());
-        let e = self.heuristic.evaluate(&self.goal, x, facts, want_preferred, true);
+        let (x, facts) = state_and_facts(&self.store, &self.facts, self.ground.as_ref(), id);
+        let e = self.heuristic.evaluate(&self.goal, x, facts.as_deref(), want_preferred, true);
         self.stats.evaluated += 1;
         self.nodes[id as usize].h = e.h;
         if id == 0 {
@@ -583,10 +582,8 @@ impl<'p, 'c> Engine<'p, 'c> {
     /// Evaluates the heuristic at a stored state without negative conditions (not cached;
     /// see [`Heuristic::has_plain`]).
     pub(crate) fn evaluate_plain(&mut self, id: StateId, want_preferred: bool) -> Evaluation {
-        let ground_facts = self.ground.as_ref().and_then(|g| g.facts(id));
-        let on_ground = self.ground.is_some();
-        let (x, facts) = state_and_facts(&self.store, &self.facts, on_ground, id, ground_facts.as_ref());
-        self.heuristic.evaluate(&self.goal, x, facts, want_preferred, false)
+        let (x, facts) = state_and_facts(&self.store, &self.facts, self.ground.as_ref(), id);
+        self.heuristic.evaluate(&self.goal, x, facts.as_deref(), want_preferred, false)
     }
 
     /// Starts counting landmarks (once): finds them in the relaxation. Whether there are any.
@@ -602,13 +599,11 @@ impl<'p, 'c> Engine<'p, 'c> {
     /// the landmarks its path reached: its parent's, if counted, and those it holds.
     pub(crate) fn evaluate_landmarks(&mut self, id: StateId) -> f64 {
         let Some(lm) = &self.landmarks else { return 0.0 };
-        let ground_facts = self.ground.as_ref().and_then(|g| g.facts(id));
-        let on_ground = self.ground.is_some();
-        let (_, facts) = state_and_facts(&self.store, &self.facts, on_ground, id, ground_facts.as_ref());
+        let (_, facts) = state_and_facts(&self.store, &self.facts, self.ground.as_ref(), id);
         let Some(facts) = facts else { return 0.0 };
         let parent = self.nodes[id as usize].parent;
         let from = self.reached.get(parent as usize).and_then(|r| r.as_deref());
-        let (reached, h) = lm.evaluate(from, facts);
+        let (reached, h) = lm.evaluate(from, &facts);
         self.reached[id as usize] = Some(reached);
         h
     }
@@ -679,19 +674,17 @@ impl<'p, 'c> Engine<'p, 'c> {
 }
 
 /// A stored state and its relaxed facts, for the heuristic: on the ground form the facts
-/// read off its bits (`ground_facts`) and the initial C-set, which only goal counting would
-/// read and which never runs there.
+/// read off its bits and the initial C-set, which only goal counting would read and which
+/// never runs there.
 fn state_and_facts<'a>(
     store: &'a StateStore,
     facts: &'a [Option<FactCols>],
-    on_ground: bool,
+    ground: Option<&GroundSpace>,
     id: StateId,
-    ground_facts: Option<&'a FactCols>,
-) -> (&'a CSet, Option<&'a FactCols>) {
-    if on_ground {
-        (store.get(0), ground_facts)
-    } else {
-        (store.get(id), facts[id as usize].as_ref())
+) -> (&'a CSet, Option<Cow<'a, FactCols>>) {
+    match ground {
+        Some(g) => (store.get(0), g.facts(id).map(Cow::Owned)),
+        None => (store.get(id), facts[id as usize].as_ref().map(Cow::Borrowed)),
     }
 }
 
