@@ -64,12 +64,14 @@ pub(crate) use crate::rows::Rows;
 
 mod negation;
 mod relevance;
+mod split;
 mod view;
 
 pub(crate) use view::{changes_attributes, on_all_legs};
 
 use negation::{add_negations, forbidden_facts, Forbidden, Grounded};
-use relevance::relevant_bindings;
+use relevance::{relevant_bindings, Binding};
+use split::{split, SplitGrounding};
 
 /// A goal `forbid` that only pins goal elements (`forbid { r = @hall }`): the goal parts and the
 /// labels they must not all carry.
@@ -164,6 +166,11 @@ pub(super) struct RuleParts {
     deleted: Vec<(ObId, Part)>,
     /// The NACs that forbid one fact each (see [`negation`]).
     forbidden: Vec<Forbidden>,
+    /// Indices into `flat` of the parts whose facts key the rule's ground actions: all of
+    /// them, or the head of a [`Split`].
+    key: Vec<usize>,
+    /// Indices into `glue_in_l` of the parts whose facts key what an application creates.
+    ckey: Vec<usize>,
 }
 
 /// A search with some precondition parts bound, and the images to run it from.
@@ -222,6 +229,9 @@ pub(crate) struct Relaxation {
     /// The universe as a C-set, and each of its parts' fact, for looking facts up by legs.
     universe: CSet,
     universe_facts: Vec<Vec<u32>>,
+    /// The auxiliary facts of split rules ([`split`]): no state holds them, so they are no
+    /// landmarks.
+    auxiliary: Vec<bool>,
 }
 
 /// A ground action during a sweep: how many of its preconditions are not reached yet and the
@@ -249,8 +259,13 @@ struct ActionCosts {
 
 impl ActionCosts {
     /// The costs of ground actions costing `each` (the goal actions last, from `first_goal`).
-    fn new(each: Vec<f64>, first_goal: usize, rules: &[Rule]) -> ActionCosts {
-        let same = rules.first().map(|r| r.cost).filter(|&c| rules.iter().all(|r| r.cost == c));
+    fn new(each: Vec<f64>, first_goal: usize) -> ActionCosts {
+        let rules = &each[..first_goal];
+        let same = rules
+            .first()
+            .copied()
+            .filter(|&c| rules.iter().all(|&r| r == c))
+            .or(Some(1.0).filter(|_| rules.is_empty()));
         ActionCosts { first_goal, same, each: if same.is_some() { Vec::new() } else { each } }
     }
 
@@ -419,6 +434,100 @@ fn number_new_facts(
     Ok((new, created))
 }
 
+/// The searches of `pattern` (a sub-pattern of a rule's `L` whose flat index `i` is part
+/// `sub[i]`, `UNDEF` if absent) from each relevant binding restricted to it, grouped by the
+/// parts they bind.
+fn bound_plans(
+    pattern: &CSet,
+    flat: &[(ObId, Part)],
+    sub: &[Part],
+    bindings: &[Vec<(ObId, Part, Part)>],
+) -> Vec<BoundPlan> {
+    let opts = HomOptions { monic: ObSet::None, ..Default::default() };
+    let mut by_shape: Vec<BoundPlan> = Vec::new();
+    for b in bindings {
+        let here = b.iter().filter_map(|&(o, x, v)| {
+            let i = flat.iter().position(|&q| q == (o, x))?;
+            (sub[i] != UNDEF).then_some((o, sub[i], v))
+        });
+        let (shape, values): (Vec<(ObId, Part)>, Vec<Part>) = here.map(|(o, x, v)| ((o, x), v)).unzip();
+        match by_shape.iter_mut().find(|(sh, _, _)| *sh == shape) {
+            Some((_, _, vs)) if vs.contains(&values) => {}
+            Some((_, _, vs)) => vs.push(values),
+            None => {
+                let plan = SearchPlan::compile(pattern, &opts, &shape);
+                by_shape.push((shape, plan, vec![values]));
+            }
+        }
+    }
+    by_shape
+}
+
+/// Per rule, its [`Split`] if it has one that pays, with its searches; a split rule's ground
+/// actions are keyed by its head's facts (`key`, `ckey`).
+fn splits_of(
+    problem: &Problem,
+    parts: &mut [RuleParts],
+    relevance: &[Vec<Binding>],
+    init: &CSet,
+    probes: &[Option<Probe>],
+) -> Vec<Option<SplitGrounding>> {
+    let s = &problem.schema;
+    let mut fluent = vec![false; s.n_obs()];
+    for rp in parts.iter() {
+        rp.added.iter().map(|a| a.0).chain(rp.deleted.iter().map(|d| d.0)).for_each(|o| fluent[o.idx()] = true);
+    }
+    let sizes: Vec<f64> = s.obs().map(|o| f64::from(init.n_parts(o))).collect();
+    let mut out = Vec::new();
+    for (ri, rule) in problem.rules.iter().enumerate() {
+        let rp = &mut parts[ri];
+        let bindings = &relevance[ri];
+        if probes[ri].is_none() || !rp.forbidden.is_empty() || bindings.is_empty() {
+            out.push(None);
+            continue;
+        }
+        let bound: Vec<bool> = rp
+            .flat
+            .iter()
+            .map(|&(o, x)| bindings.iter().all(|b| b.iter().any(|&(bo, bx, _)| (bo, bx) == (o, x))))
+            .collect();
+        let Some(sp) = split(rule, rp, &bound, &fluent, &sizes) else {
+            out.push(None);
+            continue;
+        };
+        let head: Vec<(ObId, Part)> = sp.head.iter().map(|&i| rp.flat[i]).collect();
+        rp.key = sp.head.clone();
+        rp.ckey = (0..rp.glue_in_l.len()).filter(|&c| head.contains(&rp.glue_in_l[c])).collect();
+        out.push(Some(SplitGrounding::new(sp, rule, rp, bindings)));
+    }
+    out
+}
+
+/// The universe and the ground actions as they grow (what a split rule's grounding adds to).
+pub(crate) struct Grow<'a> {
+    u: &'a mut CSet,
+    gid: &'a mut Vec<Vec<u32>>,
+    n_facts: &'a mut u32,
+    cost_of: &'a mut Vec<f64>,
+    pre: &'a mut Rows,
+    add: &'a mut Rows,
+    rule_of: &'a mut Vec<u32>,
+    match_facts: &'a mut Rows,
+    auxiliary: &'a mut Vec<u32>,
+    rewrites: &'a mut usize,
+}
+
+impl Grow<'_> {
+    /// Adds a ground action of rule `ri`.
+    fn push(&mut self, ri: usize, cost: f64, needs: &[u32], adds: &[u32], facts: &[u32]) {
+        self.cost_of.push(cost);
+        self.pre.push(needs.iter().copied());
+        self.add.push(adds.iter().copied());
+        self.rule_of.push(ri as u32);
+        self.match_facts.push(facts.iter().copied());
+    }
+}
+
 /// The parts of a pattern nothing else in it points at, plus parts on cycles no top reaches.
 pub(super) fn tops(x: &CSet) -> Vec<(ObId, Part)> {
     let s = x.schema().clone();
@@ -485,7 +594,10 @@ impl Relaxation {
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
         let succ = &Successors::new(&problem.rules);
-        let build = |negation, cap| Self::build_with(problem, init, succ, negation, cap, &pinned_away, deadline);
+        let build = |negation, cap| {
+            // Split rules keep no whole matches, which negated facts read: only plain relaxations split.
+            Self::build_with(problem, init, succ, negation, !negation, cap, &pinned_away, deadline)
+        };
         let plain = build(false, MAX_ACTIONS)?;
         if !problem.rules.iter().any(|r| !forbidden_facts(r).is_empty()) {
             return Ok(plain);
@@ -499,12 +611,15 @@ impl Relaxation {
     }
 
     /// Builds the universe, with the negated facts of [`negation`] if `negation` (and the
-    /// goal relevance of their absences), and at most `max_actions` ground actions.
+    /// goal relevance of their absences), with rules split where it pays if `allow_split`
+    /// ([`split`]), and at most `max_actions` ground actions.
+    #[allow(clippy::too_many_arguments)]
     fn build_with(
         problem: &Problem,
         init: &CSet,
         succ: &Successors<'_>,
         negation: bool,
+        allow_split: bool,
         max_actions: usize,
         pinned_away: &[PinForbid],
         deadline: Option<Instant>,
@@ -534,7 +649,8 @@ impl Relaxation {
             let deleted =
                 s.obs().flat_map(|o| rule.lhs().parts(o).map(move |x| (o, x))).filter(|&(o, x)| !rule.is_kept(o, x));
             let (deleted, forbidden) = (deleted.collect(), forbidden_facts(rule));
-            parts.push(RuleParts { glue_in_l, added, tops: tops(rule.lhs()), flat, deleted, forbidden });
+            let (key, ckey) = ((0..rule.lhs().size()).collect(), (0..rule.glue().size()).collect());
+            parts.push(RuleParts { glue_in_l, added, tops: tops(rule.lhs()), flat, deleted, forbidden, key, ckey });
             let mut off = Vec::new();
             let mut n = 0;
             for o in s.obs() {
@@ -570,22 +686,12 @@ impl Relaxation {
         // Goal relevance: only matches that agree with one of a rule's relevant bindings are
         // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
         let relevance = relevant_bindings(problem, &parts, &u);
-        let relax_opts = HomOptions { monic: ObSet::None, ..Default::default() };
+        let mut splits = if allow_split { splits_of(problem, &mut parts, &relevance, &u, &probes) } else { Vec::new() };
         for (ri, rule) in problem.rules.iter().enumerate() {
-            let mut by_shape: Vec<BoundPlan> = Vec::new();
-            for b in &relevance[ri] {
-                let shape: Vec<(ObId, Part)> = b.iter().map(|&(o, x, _)| (o, x)).collect();
-                let values: Vec<Part> = b.iter().map(|&(_, _, v)| v).collect();
-                match by_shape.iter_mut().find(|(sh, _, _)| *sh == shape) {
-                    Some((_, _, vs)) => vs.push(values),
-                    None => {
-                        let plan = SearchPlan::compile(rule.lhs(), &relax_opts, &shape);
-                        by_shape.push((shape, plan, vec![values]));
-                    }
-                }
-            }
-            plans.push(by_shape);
+            let identity: Vec<Part> = parts[ri].flat.iter().map(|&(_, x)| x).collect();
+            plans.push(bound_plans(rule.lhs(), &parts[ri].flat, &identity, &relevance[ri]));
         }
+        let mut auxiliary: Vec<u32> = Vec::new();
         let mut found: Vec<Part> = Vec::new();
         let (mut lkey, mut kkey): (Vec<u32>, Vec<u32>) = (Vec::new(), Vec::new());
         // The universe changes only by rewrites: a rule run again with none done since its last
@@ -596,6 +702,24 @@ impl Relaxation {
             changed = false;
             for (ri, rule) in problem.rules.iter().enumerate() {
                 if std::mem::replace(&mut seen_at[ri], rewrites) == rewrites {
+                    continue;
+                }
+                if let Some(sg) = splits.get_mut(ri).and_then(Option::as_mut) {
+                    let mut out = Grow {
+                        u: &mut u,
+                        gid: &mut gid,
+                        n_facts: &mut n_facts,
+                        cost_of: &mut cost_of,
+                        pre: &mut pre,
+                        add: &mut add,
+                        rule_of: &mut rule_of,
+                        match_facts: &mut match_facts,
+                        auxiliary: &mut auxiliary,
+                        rewrites: &mut rewrites,
+                    };
+                    let (index, made) = (&mut action_index[ri], &mut creations[ri]);
+                    let rp = (&parts[ri], offsets[ri].as_slice(), &relaxed[ri], probes[ri].as_ref());
+                    changed |= sg.ground(ri, rule, rp, index, made, succ, &mut out, &mut clock, max_actions)?;
                     continue;
                 }
                 // Every match, its images flat, part by part.
@@ -622,7 +746,8 @@ impl Relaxation {
                         continue;
                     }
                     kkey.clear();
-                    kkey.extend(parts[ri].glue_in_l.iter().map(|&(o, x)| fact_of(&gid, ri, images, o, x, &offsets)));
+                    let ckey = parts[ri].ckey.iter().map(|&i| parts[ri].glue_in_l[i]);
+                    kkey.extend(ckey.map(|(o, x)| fact_of(&gid, ri, images, o, x, &offsets)));
                     if !creations[ri].contains_key(kkey.as_slice()) {
                         let added = &parts[ri].added;
                         let created = match existing_duplicates(&u, probes[ri].as_ref(), images, &offsets[ri]) {
@@ -719,7 +844,7 @@ impl Relaxation {
             pre,
             no_pre: (0..n_actions as u32).filter(|&a| n_pre[a as usize] == 0).collect(),
             n_pre,
-            costs: ActionCosts::new(cost_of, first_goal, &problem.rules),
+            costs: ActionCosts::new(cost_of, first_goal),
             add: add.items,
             slots,
             action_index,
@@ -737,6 +862,11 @@ impl Relaxation {
             achiever: vec![u32::MAX; n_all],
             universe: u,
             universe_facts: gid,
+            auxiliary: {
+                let mut marks = vec![false; n_all];
+                auxiliary.iter().for_each(|&f| marks[f as usize] = true);
+                marks
+            },
         })
     }
 
@@ -790,7 +920,8 @@ impl Relaxation {
             out[o.idx()] = Arc::new(col);
         }
         let fact = |o: ObId, x: Part| parent[o.idx()][images[self.offsets[rule][o.idx()] + x as usize] as usize];
-        let kkey: SmallVec<[u32; 16]> = self.parts[rule].glue_in_l.iter().map(|&(o, x)| fact(o, x)).collect();
+        let rp = &self.parts[rule];
+        let kkey: SmallVec<[u32; 16]> = rp.ckey.iter().map(|&i| rp.glue_in_l[i]).map(|(o, x)| fact(o, x)).collect();
         if let Some(add) = self.creations[rule].get(kkey.as_slice()) {
             for (&(o, p, _), &f) in self.parts[rule].added.iter().zip(add.iter()) {
                 let y = rw.rhs_images[o.idx()][p as usize];
@@ -911,7 +1042,9 @@ impl Relaxation {
         }
         let negated: FxHashSet<u32> = self.negated.iter().map(|&(_, nf)| nf).collect();
         let mut out = label[self.goal_fact as usize].clone().unwrap_or_default();
-        out.retain(|&f| f != self.goal_fact && !negated.contains(&f) && !self.always[f as usize]);
+        out.retain(|&f| {
+            f != self.goal_fact && !negated.contains(&f) && !self.always[f as usize] && !self.auxiliary[f as usize]
+        });
         out
     }
 
@@ -1000,8 +1133,8 @@ impl Relaxation {
     /// The ground action of a real match (images in the parent state), if the universe has it.
     pub(crate) fn action_of(&self, rule: usize, images: &[Part], facts: &FactCols, lhs: &Rule) -> Option<u32> {
         debug_assert_eq!(images.len(), lhs.lhs().size(), "a flat match of the rule");
-        let flat = self.parts[rule].flat.iter();
-        let key: SmallVec<[u32; 16]> = flat.zip(images).map(|(&(o, _), &x)| facts[o.idx()][x as usize]).collect();
+        let rp = &self.parts[rule];
+        let key: SmallVec<[u32; 16]> = rp.key.iter().map(|&i| facts[rp.flat[i].0.idx()][images[i] as usize]).collect();
         self.action_index[rule].get(key.as_slice()).copied()
     }
 }

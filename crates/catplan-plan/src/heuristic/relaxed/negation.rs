@@ -90,6 +90,11 @@ pub(super) fn add_negations(
     pre: &mut Rows,
     add: &mut Rows,
 ) -> Vec<(u32, u32)> {
+    // Without single-fact NACs there is nothing to add (and split rules' actions, which only
+    // plain relaxations have, keep no whole match to read).
+    if parts.iter().all(|rp| rp.forbidden.is_empty()) {
+        return Vec::new();
+    }
     let mut elem_of: Vec<Part> = vec![0; *n_facts as usize];
     for col in g.gid {
         for (x, &f) in col.iter().enumerate() {

@@ -23,7 +23,7 @@ impl Template {
 }
 
 /// A partial match of a rule's precondition: `(object type, L part, universe element)`.
-type Binding = Vec<(ObId, Part, Part)>;
+pub(super) type Binding = Vec<(ObId, Part, Part)>;
 
 /// Templates beyond this many stop the analysis; every rule is then treated as relevant
 /// (correct, only slower).
