@@ -786,6 +786,20 @@ impl CompiledRule<'_> {
         self.search(x, &mut None, f)
     }
 
+    /// Calls `f` with each valid match in `x` that sends the `L` parts `plan` binds to
+    /// `initial`, until it breaks: the matches through given elements (a planner's preferred
+    /// actions), without enumerating the others. `plan` is a search of this rule's `L` with
+    /// [`Rule::hom_options`], compiled with the bound parts.
+    pub fn for_each_match_from(
+        &self,
+        plan: &SearchPlan,
+        x: &CSet,
+        initial: &[Part],
+        f: &mut dyn FnMut(&Match) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        self.search_with(plan, initial, x, &mut None, f)
+    }
+
     /// Returns up to `limit` valid matches.
     pub fn matches(&self, x: &CSet, limit: usize) -> Vec<Match> {
         let mut out = Vec::new();
@@ -851,7 +865,19 @@ impl CompiledRule<'_> {
         stats: &mut Option<Rejections>,
         f: &mut dyn FnMut(&Match) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
-        self.plan.run(x, &[], None, &mut |a: &Assignment<'_>| {
+        self.search_with(&self.plan, &[], x, stats, f)
+    }
+
+    /// [`CompiledRule::search`] by `plan` from `initial`.
+    fn search_with(
+        &self,
+        plan: &SearchPlan,
+        initial: &[Part],
+        x: &CSet,
+        stats: &mut Option<Rejections>,
+        f: &mut dyn FnMut(&Match) -> ControlFlow<()>,
+    ) -> ControlFlow<()> {
+        plan.run(x, initial, None, &mut |a: &Assignment<'_>| {
             if let Some(s) = stats.as_mut() {
                 s.candidates += 1;
             }

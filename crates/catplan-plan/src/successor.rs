@@ -64,6 +64,11 @@ impl<'p> Successors<'p> {
         self.rules
     }
 
+    /// Rule `rule` compiled.
+    pub fn compiled(&self, rule: usize) -> &CompiledRule<'p> {
+        &self.compiled[rule]
+    }
+
     /// Calls `f(rule index, match)` for every valid match of every rule in `x`, rules in order,
     /// until `f` breaks.
     pub fn for_each_match(&self, x: &CSet, f: &mut dyn FnMut(usize, &Match) -> ControlFlow<()>) -> ControlFlow<()> {

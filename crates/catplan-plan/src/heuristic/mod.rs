@@ -22,7 +22,7 @@ pub(crate) mod relaxed;
 
 use crate::goal::GoalChecker;
 use crate::problem::Problem;
-use catplan_core::{CSet, Part};
+use catplan_core::{CSet, ObId, Part};
 use relaxed::{FactCols, Relaxation, RelaxedKind};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -177,6 +177,14 @@ impl Heuristic {
     }
 
     /// The ground action of a successor (for preferred operators).
+    /// The rule of a preferred ground action and the `L` parts and facts that key it (see
+    /// [`Relaxation::binding_of`]).
+    pub(crate) fn binding_of(&self, a: u32) -> Option<(usize, Vec<(ObId, Part)>, &[u32])> {
+        let relax = self.relaxation()?;
+        let (rule, key, facts) = relax.binding_of(a)?;
+        Some((rule, key.iter().map(|&i| relax.flat_part(rule, i)).collect(), facts))
+    }
+
     pub(crate) fn action_of(
         &self,
         rule: usize,

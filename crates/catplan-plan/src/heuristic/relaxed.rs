@@ -232,6 +232,9 @@ pub(crate) struct Relaxation {
     /// The auxiliary facts of split rules ([`split`]): no state holds them, so they are no
     /// landmarks.
     auxiliary: Vec<bool>,
+    /// Per ground action of a rule: the rule, and the facts of the parts that key it.
+    action_rule: Vec<u32>,
+    action_facts: Rows,
 }
 
 /// A ground action during a sweep: how many of its preconditions are not reached yet and the
@@ -794,7 +797,6 @@ impl Relaxation {
         }
         let grounded = Grounded { u: &u, gid: &gid, rule_of: &rule_of, match_facts: &match_facts };
         let negated = add_negations(&grounded, &parts, &offsets, &mut n_facts, &mut pre, &mut add);
-        drop((rule_of, match_facts));
         if n_facts as usize > MAX_FACTS {
             return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
         }
@@ -867,6 +869,8 @@ impl Relaxation {
                 auxiliary.iter().for_each(|&f| marks[f as usize] = true);
                 marks
             },
+            action_rule: rule_of,
+            action_facts: match_facts,
         })
     }
 
@@ -1128,6 +1132,22 @@ impl Relaxation {
                 }
             }
         }
+    }
+
+    /// The rule of ground action `a`, the `L` parts that key it (flat indices) and their
+    /// facts; `None` for the goal's actions and the auxiliary actions of split rules.
+    pub(crate) fn binding_of(&self, a: u32) -> Option<(usize, &[usize], &[u32])> {
+        let a = a as usize;
+        if a >= self.costs.first_goal || self.adds(a).first().is_some_and(|&f| self.auxiliary[f as usize]) {
+            return None;
+        }
+        let rule = self.action_rule[a] as usize;
+        Some((rule, &self.parts[rule].key, self.action_facts.row(a)))
+    }
+
+    /// The `L` part (type, part) of flat index `i` of rule `rule`'s matches.
+    pub(crate) fn flat_part(&self, rule: usize, i: usize) -> (ObId, Part) {
+        self.parts[rule].flat[i]
     }
 
     /// The ground action of a real match (images in the parent state), if the universe has it.

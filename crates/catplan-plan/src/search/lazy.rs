@@ -11,18 +11,28 @@
 //! and the sum of that and the relaxed plan with them. A search that runs long adds LAMA's
 //! landmark count to the first estimate and prefers successors that reach a new landmark
 //! ([`SearchConfig::landmarks_after`](super::SearchConfig::landmarks_after)).
+//!
+//! Where the start state has [`DIRECTED_FROM`] matches or more (no ground form), an expanded
+//! state queues only its preferred successors, found from the relaxed plan's actions
+//! ([`super::directed`]), and one entry for all its successors at its estimate, which
+//! enumerates and queues them when taken: complete as before, without enumerating a million
+//! moves per state the preferred queue leads past.
 
+use super::directed::DIRECTED_FROM;
 use super::{Engine, Outcome};
 use crate::store::{Lookup, StateId};
 use catplan_core::Part;
-use rustc_hash::FxHashSet;
+use rustc_hash::{FxHashMap, FxHashSet};
 use std::cmp::{Ordering, Reverse};
 use std::collections::BinaryHeap;
 
 /// How many turns the preferred queues get after progress (Fast Downward's default boost).
 const BOOST: i64 = 1000;
 
-/// A queued successor.
+/// The rule of an [`Op`] that stands for all the successors of its parent.
+const ALL: usize = usize::MAX;
+
+/// A queued successor (or, with rule [`ALL`], all the successors of `parent`).
 struct Op {
     parent: StateId,
     rule: usize,
@@ -117,12 +127,16 @@ pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
     }
     let mut ops: Vec<Op> = Vec::new();
     let mut q = Queues::new(1 + plain as usize, use_pref);
-    if !expand(e, 0, plain, &mut ops, &mut q) {
+    let directed = use_pref && e.has_matches(0, DIRECTED_FROM);
+    // The estimates of the states whose successors an `ALL` entry stands for.
+    let mut all_h: FxHashMap<StateId, Vec<f64>> = FxHashMap::default();
+    let mut x = Expansion { plain, directed, ops: &mut ops, q: &mut q, all_h: &mut all_h };
+    if !x.expand(e, 0) {
         return Outcome::Unsolvable;
     }
     loop {
-        let Some(entry) = q.pop() else { return Outcome::Unsolvable };
-        let op = &mut ops[entry.seq as usize];
+        let Some(entry) = x.q.pop() else { return Outcome::Unsolvable };
+        let op = &mut x.ops[entry.seq as usize];
         if op.done {
             continue;
         }
@@ -131,46 +145,83 @@ pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
         if let Some(k) = e.limit_hit() {
             return Outcome::Limit(k);
         }
+        if rule == ALL {
+            x.queue_all(e, parent);
+            continue;
+        }
         let Some(child) = e.apply(parent, rule, images) else { continue };
         let (lookup, ..) = e.insert(parent, child);
         let Lookup::New(c) = lookup else { continue };
         if e.is_goal(c) {
             return Outcome::Solved(c);
         }
-        expand(e, c, plain, &mut ops, &mut q);
+        x.expand(e, c);
     }
 }
 
-/// Evaluates a state and queues its successors; `false` if it is a dead end.
-fn expand(e: &mut Engine<'_, '_>, id: StateId, plain: bool, ops: &mut Vec<Op>, q: &mut Queues) -> bool {
-    let ev = e.evaluate(id, q.use_pref);
-    if !ev.h.is_finite() {
-        e.stats.dead_ends += 1;
-        return false;
+/// What an expansion queues into.
+struct Expansion<'a> {
+    plain: bool,
+    directed: bool,
+    ops: &'a mut Vec<Op>,
+    q: &'a mut Queues,
+    all_h: &'a mut FxHashMap<StateId, Vec<f64>>,
+}
+
+impl Expansion<'_> {
+    /// Evaluates a state and queues its successors (directed: its preferred ones and an
+    /// [`ALL`] entry); `false` if it is a dead end.
+    fn expand(&mut self, e: &mut Engine<'_, '_>, id: StateId) -> bool {
+        let ev = e.evaluate(id, self.q.use_pref);
+        if !ev.h.is_finite() {
+            e.stats.dead_ends += 1;
+            return false;
+        }
+        let mut preferred: FxHashSet<u32> = ev.preferred.into_iter().collect();
+        let mut hs = if self.plain {
+            let without = e.evaluate_plain(id, self.q.use_pref);
+            preferred.extend(without.preferred);
+            vec![without.h, without.h + ev.h]
+        } else {
+            vec![ev.h]
+        };
+        let landmarks = e.config.landmarks_after.is_some_and(|n| e.stats.expanded >= n) && e.start_landmarks();
+        if landmarks {
+            hs[0] += e.evaluate_landmarks(id);
+        }
+        e.nodes[id as usize].closed = true;
+        e.stats.expanded += 1;
+        e.tick(id, self.q.len());
+        self.q.progress(&hs);
+        if self.directed {
+            for (rule, images) in e.directed_matches(id, &preferred) {
+                self.queue(id, rule, images, &hs, true);
+            }
+            self.queue(id, ALL, Box::new([]), &hs, false);
+            self.all_h.insert(id, hs);
+            return true;
+        }
+        for (rule, images) in e.matches(id) {
+            let is_pref = self.q.use_pref
+                && (e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a))
+                    || landmarks && e.reaches_new_landmark(id, rule, &images));
+            self.queue(id, rule, images, &hs, is_pref);
+        }
+        true
     }
-    let mut preferred: FxHashSet<u32> = ev.preferred.into_iter().collect();
-    let mut hs = if plain {
-        let without = e.evaluate_plain(id, q.use_pref);
-        preferred.extend(without.preferred);
-        vec![without.h, without.h + ev.h]
-    } else {
-        vec![ev.h]
-    };
-    let landmarks = e.config.landmarks_after.is_some_and(|n| e.stats.expanded >= n) && e.start_landmarks();
-    if landmarks {
-        hs[0] += e.evaluate_landmarks(id);
+
+    /// Queues every successor of `parent` (its [`ALL`] entry was taken), at its estimates.
+    fn queue_all(&mut self, e: &mut Engine<'_, '_>, parent: StateId) {
+        let hs = self.all_h.remove(&parent).unwrap_or_default();
+        for (rule, images) in e.matches_until_limit(parent) {
+            self.queue(parent, rule, images, &hs, false);
+        }
     }
-    e.nodes[id as usize].closed = true;
-    e.stats.expanded += 1;
-    e.tick(id, q.len());
-    q.progress(&hs);
-    for (rule, images) in e.matches(id) {
-        let is_pref = q.use_pref
-            && (e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a))
-                || landmarks && e.reaches_new_landmark(id, rule, &images));
-        let seq = ops.len() as u64;
-        ops.push(Op { parent: id, rule, images, done: false });
-        q.push(&hs, seq, is_pref);
+
+    /// Queues one successor.
+    fn queue(&mut self, parent: StateId, rule: usize, images: Box<[Part]>, hs: &[f64], preferred: bool) {
+        let seq = self.ops.len() as u64;
+        self.ops.push(Op { parent, rule, images, done: false });
+        self.q.push(hs, seq, preferred);
     }
-    true
 }

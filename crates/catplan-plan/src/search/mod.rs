@@ -11,6 +11,7 @@
 mod best_first;
 mod bfs;
 mod dfs;
+mod directed;
 mod lazy;
 
 use crate::avoid::Avoid;
@@ -192,6 +193,8 @@ pub(crate) struct Engine<'p, 'c> {
     min_cost: f64,
     /// A limit reached in the middle of an expansion.
     pending_limit: Option<LimitKind>,
+    /// The searches of directed successors by rule and bound parts ([`directed`]).
+    directed: directed::Plans,
 }
 
 impl<'p, 'c> Engine<'p, 'c> {
@@ -248,6 +251,7 @@ impl<'p, 'c> Engine<'p, 'c> {
             avoid: Avoid::new(problem),
             min_cost: problem.min_cost(),
             pending_limit: None,
+            directed: directed::Plans::default(),
         })
     }
 
