@@ -119,9 +119,9 @@ const PREDICATES: [(&str, &[Kind], Role); 16] = [
     ("placelocation", &[Location, Place], Role::Relation("Arrival", &["arrival_location", "arrival_place"])),
     ("roomsconnected", &[Room, Room], Role::Relation("RoomLink", &["link_from", "link_to"])),
     ("inreceptacle", &[Item, Receptacle], Role::Relation("ItemIn", &["in_item", "in_receptacle"])),
-    ("inanyreceptacle", &[Item], Role::Derived),
+    ("inanyreceptacle", &[Item], Role::Relation("Stowed", &["stowed"])),
     ("holds", &[Agent, Item], Role::Relation("Holds", &["holder", "held"])),
-    ("holdsany", &[Agent], Role::Derived),
+    ("holdsany", &[Agent], Role::Relation("HandFull", &["hand_full"])),
     ("receptacleopeningtype", &[Receptacle], Role::Relation("Openable", &["openable"])),
     ("receptacleopened", &[Receptacle], Role::Relation("Opened", &["opened"])),
 ];
@@ -159,6 +159,7 @@ pub fn import_problem(src: &str) -> Result<String, TaskographyError> {
     };
     let mut text = scene.instance(&at)?;
     scene.items_near_their_receptacles(&at)?;
+    scene.some_facts_match(&at)?;
     let name = cat_ident(problem.name.original());
     let _ = writeln!(
         text,
@@ -298,6 +299,26 @@ impl Scene {
             if here.is_none() || here != spot {
                 let span = self.order.iter().find(|o| &o.0 == item).map_or(Span::default(), |o| o.2);
                 return Err(at(span, format!("`{item}` is in `{receptacle}` but not at a location of its place")));
+            }
+        }
+        Ok(())
+    }
+
+    /// Checks that `holdsany` and `inanyreceptacle` say exactly "some `holds` / `inreceptacle`
+    /// fact exists" (the ontology's rules keep `HandFull` and `Stowed` so).
+    fn some_facts_match(&self, at: &At<'_>) -> Result<(), TaskographyError> {
+        for (one, some, pddl_one, pddl_some) in
+            [("HandFull", "Holds", "holdsany", "holds"), ("Stowed", "ItemIn", "inanyreceptacle", "inreceptacle")]
+        {
+            let of = |ob: &str| -> HashSet<&str> {
+                self.relations.iter().filter(|r| r.0 == ob).map(|r| r.2[0].as_str()).collect()
+            };
+            let (flags, facts) = (of(one), of(some));
+            let odd = self.order.iter().find(|o| flags.contains(o.0.as_str()) != facts.contains(o.0.as_str()));
+            if let Some((name, _, span)) = odd {
+                let (has, lacks) =
+                    if flags.contains(name.as_str()) { (pddl_one, pddl_some) } else { (pddl_some, pddl_one) };
+                return Err(at(*span, format!("`{name}` has a `{has}` fact but no `{lacks}` fact: the two go together")));
             }
         }
         Ok(())

@@ -78,9 +78,11 @@ fn problem0_imports_plans_and_val_accepts_the_plan() {
     val_check("problem0", &plan);
 }
 
+/// Both routes' optimal plans have one length: the ontology changes how the scene is stored,
+/// not which plans exist.
 #[test]
-fn problem0_plan_is_as_long_as_the_optimal_pddl_plan() {
-    let plan = import_and_plan("problem0");
+fn problem0_optimal_plan_is_as_long_as_the_optimal_pddl_plan() {
+    let plan = import_and_plan_with("problem0", &["--search", "astar", "--heuristic", "hmax"]);
     let (code, pddl, err) = catplan(&[
         "plan",
         "--pddl",
@@ -111,6 +113,30 @@ fn tiny10_problem2_plan_is_valid() {
     val_check("tiny10_problem2", &plan);
 }
 
+/// The states the default search expands, read off `--json`.
+fn expanded(args: &[&str]) -> u64 {
+    let (code, out, err) = catplan(&[&["plan", "--json"], args].concat());
+    assert_eq!(code, 0, "{err}");
+    let v: serde_json::Value = serde_json::from_str(&out).expect("JSON");
+    v["stats"]["expanded"].as_u64().expect("stats.expanded")
+}
+
+/// The categorical route searches no more than twice as many states as the PDDL route (the
+/// issue's "at most 2x"; expansions, unlike times, do not depend on the machine). Before the
+/// ontology stored `HandFull` and `Stowed`, the relaxation could not see that the hand must be
+/// emptied before the next pick-up and the default search expanded 10,274 states, the PDDL
+/// route 378.
+#[test]
+fn tiny10_problem2_searches_no_more_than_twice_the_pddl_route() {
+    let cat = tmp("tiny10_problem2_expanded.cat");
+    let (code, _, err) =
+        catplan(&["import", "--from", "taskography", &format!("{DATA}/tiny10_problem2.pddl"), "-o", &cat]);
+    assert_eq!(code, 0, "{err}");
+    let categorical = expanded(&[&cat]);
+    let pddl = expanded(&["--pddl", &format!("{DATA}/tiny10_domain.pddl"), &format!("{DATA}/tiny10_problem2.pddl")]);
+    assert!(categorical <= 2 * pddl, "categorical {categorical} expansions, PDDL {pddl}");
+}
+
 #[test]
 fn the_shipped_ontology_checks_without_warnings() {
     let (code, _, err) = catplan(&["check", "examples/taskography/taskography.cat"]);
@@ -139,4 +165,6 @@ fn bad_problems_are_refused_with_file_line_col_and_no_output() {
     refused(&format!("{head} (:init (placeinroom p r) (locationinplace r p))\n (:goal (and)))"), "3:44: ");
     refused(&format!("{head} (:init (placeinroom p r))\n (:goal (and (atlocation a l))))"), "2:31: ");
     refused(&format!("{head} (:init (placeinroom p r) (locationinplace l p))\n (:goal (inroom a r)))"), "4:9: ");
+    // `holdsany` without `holds`: the two facts go together.
+    refused(&format!("{head} (:init (placeinroom p r) (locationinplace l p) (holdsany a))\n (:goal (and)))"), "2:44: ");
 }
