@@ -3,7 +3,7 @@
 //! -> import and the written `.cat` give isomorphic C-sets, and bad files get located errors.
 
 use catplan_core::{is_isomorphic, CSet, Schema};
-use catplan_io::spark_dsg::{export, import, import_bytes, ONTOLOGY, SCHEMA};
+use catplan_io::spark_dsg::{export, import, import_bytes, import_reader, ONTOLOGY, SCHEMA};
 use serde_json::{json, Value as Json};
 use std::sync::Arc;
 
@@ -203,6 +203,42 @@ fn bad_files_get_located_errors() {
     assert!(e.contains("expected a number, found the string \"heavy\" (at $.edges[0].info.weight)"), "{e}");
     let e = error("[1, 2]");
     assert_eq!(e, "1:1: expected an object, found an array (at $)");
+}
+
+/// A reader that hands out a few bytes at a time, as a file or a pipe may.
+struct Trickle<'a>(&'a [u8]);
+
+impl std::io::Read for Trickle<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = buf.len().min(7).min(self.0.len());
+        buf[..n].copy_from_slice(&self.0[..n]);
+        self.0 = &self.0[n..];
+        Ok(n)
+    }
+}
+
+#[test]
+fn a_streamed_file_reads_as_the_text_does_and_its_errors_locate_in_the_text() {
+    let s = schema();
+    let streamed = import_reader(&s, Trickle(APARTMENT.as_bytes())).unwrap();
+    assert!(is_isomorphic(&streamed, &import(&s, APARTMENT).unwrap(), true));
+    same(&export(&streamed).unwrap(), APARTMENT);
+    // Export writes `edges` before `nodes` (sorted keys): the stream keeps the edges until the
+    // nodes are read.
+    let exported = export(&streamed).unwrap();
+    assert!(exported.find("\"edges\"") < exported.find("\"nodes\""));
+    assert!(is_isomorphic(&import_reader(&s, Trickle(exported.as_bytes())).unwrap(), &streamed, true));
+    // An error found once its value is read: the path now, the line and column from the text.
+    let dangling = APARTMENT.replacen("\"target\":8070450532247928850", "\"target\":17", 1);
+    let e = import_reader(&s, Trickle(dangling.as_bytes())).unwrap_err();
+    assert_eq!((e.position, e.path.as_str()), (None, "$.edges[0].target"));
+    assert_eq!(e.clone().locate(&dangling), import(&s, &dangling).unwrap_err());
+    assert!(e.locate(&dangling).position.is_some());
+    // Syntax errors carry serde_json's line and column at once.
+    let e = import_reader(&s, Trickle(&APARTMENT.as_bytes()[..1000])).unwrap_err();
+    assert_eq!(e.position, Some((1, 1000)), "{e}");
+    let e = import_reader(&s, Trickle(b"{\"nodes\": [], \"edges\": [], \"layer_ids\": [2]} 7")).unwrap_err();
+    assert!(e.to_string().contains("text after the scene graph"), "{e}");
 }
 
 #[test]

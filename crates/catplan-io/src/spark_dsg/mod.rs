@@ -2,7 +2,8 @@
 //! JSON form: [`import`] reads a file into a C-set over the `SceneGraph` schema of
 //! `examples/scenegraph/dsg.cat` ([`ONTOLOGY`]), [`export`] writes such a C-set back.
 //!
-//! Both JSON forms are read: the legacy one (`layer_ids`, `mesh_layer_id`) and the current one
+//! The file is read as a stream ([`import_reader`], [`import_file`]): one node or edge record
+//! at a time, never the whole JSON tree or text. Both JSON forms are read: the legacy one (`layer_ids`, `mesh_layer_id`) and the current one
 //! (`SPARK_DSG_header`, `layer_keys`, `layer_names`, nodes with a `partition`). A node becomes
 //! an element of its layer's type (Building, Room, Place, Object or Agent) with its id, name,
 //! semantic label, position and bounding-box type and centre as columns; whatever else the file
@@ -17,10 +18,11 @@
 
 mod locate;
 mod read;
+mod stream;
 mod write;
 
 pub use locate::Step;
-pub use read::{binary_form_error, import, import_bytes};
+pub use read::{binary_form_error, import, import_bytes, import_file, import_reader};
 pub use write::export;
 
 use catplan_core::{AttrId, CSet, HomId, ObId, Schema};
@@ -43,12 +45,29 @@ pub struct DsgError {
     pub path: String,
     /// The 1-based line and column in the file, when the error has a place in it.
     pub position: Option<(usize, usize)>,
+    /// The path as steps, for an error about a value of the document (`None` for one about
+    /// the schema or the file as a whole); [`DsgError::locate`] finds its line and column.
+    pub steps: Option<Vec<Step>>,
 }
 
 impl DsgError {
     /// An error with no place in a text.
     fn plain(message: impl Into<String>) -> DsgError {
-        DsgError { message: message.into(), path: String::new(), position: None }
+        DsgError { message: message.into(), path: String::new(), position: None, steps: None }
+    }
+
+    /// An error about the value at `path` of the document (its line and column found later).
+    fn at(path: &[Step], message: impl Into<String>) -> DsgError {
+        DsgError { message: message.into(), path: locate::path_text(path), position: None, steps: Some(path.to_vec()) }
+    }
+
+    /// The error with the line and column of its value in `text`, the document it was read
+    /// from (a streamed reader does not keep the text: the caller reads it again on failure).
+    pub fn locate(mut self, text: &str) -> DsgError {
+        if let (None, Some(steps)) = (self.position, &self.steps) {
+            self.position = Some(locate::line_col(text, steps));
+        }
+        self
     }
 }
 

@@ -1,11 +1,15 @@
-//! Reading a Spark-DSG JSON file into a C-set over the `SceneGraph` schema.
+//! Reading a Spark-DSG JSON file into a C-set over the `SceneGraph` schema, one record at a
+//! time as [`stream`](super::stream) walks the document.
 
-use super::locate::{line_col, path_text, Step};
+use super::locate::Step;
+use super::stream::{walk, Sink};
 use super::{node_label, Cols, DsgError, AGENT, BUILDING, KINDS, OBJECT, PLACE, ROOM};
 use crate::json::kind;
 use catplan_core::{AttrId, CSet, Part, Schema, Value};
 use serde_json::{Map, Value as Json};
 use std::collections::HashMap;
+use std::io::{BufReader, Read};
+use std::path::Path;
 use std::sync::Arc;
 
 /// Reads a scene graph from the bytes of a file: refuses Spark-DSG's binary form (naming the
@@ -14,11 +18,15 @@ use std::sync::Arc;
 /// # Errors
 /// A [`DsgError`] saying what is wrong and where.
 pub fn import_bytes(schema: &Arc<Schema>, bytes: &[u8]) -> Result<CSet, DsgError> {
-    let binary = bytes.first().is_some_and(|&b| b == 0xdd || b == 0xdc);
     match std::str::from_utf8(bytes) {
-        Ok(text) if !binary => import(schema, text),
+        Ok(text) if !is_binary(bytes) => import(schema, text),
         _ => Err(binary_form_error()),
     }
+}
+
+/// Whether a file starts as Spark-DSG's binary form does (a msgpack header).
+fn is_binary(start: &[u8]) -> bool {
+    start.first().is_some_and(|&b| b == 0xdd || b == 0xdc)
 }
 
 /// The error for Spark-DSG's binary form (`.sparkdsg`), naming the conversion to JSON.
@@ -40,18 +48,62 @@ pub fn binary_form_error() -> DsgError {
 /// type, a node of an unknown layer, a duplicate id, an edge whose end is no node, or an edge
 /// between layers the ontology does not relate.
 pub fn import(schema: &Arc<Schema>, text: &str) -> Result<CSet, DsgError> {
-    let doc: Json = serde_json::from_str(text).map_err(|e| DsgError {
-        message: format!(
-            "invalid JSON: {}",
-            e.to_string().trim_end_matches(&format!(" at line {} column {}", e.line(), e.column()))
-        ),
+    read_with(schema, &mut serde_json::Deserializer::from_str(text)).map_err(|e| e.locate(text))
+}
+
+/// [`import`] from a reader, streamed: memory for the C-set, not for the text or its JSON tree.
+///
+/// # Errors
+/// As [`import`], but an error found after its value was read carries the JSON path and no
+/// line and column: [`DsgError::locate`] finds them in the text ([`import_file`] does).
+pub fn import_reader(schema: &Arc<Schema>, reader: impl Read) -> Result<CSet, DsgError> {
+    read_with(schema, &mut serde_json::Deserializer::from_reader(BufReader::new(reader)))
+}
+
+/// [`import_reader`] on a file: refuses the binary form, and on an error reads the file again
+/// to give its line and column.
+///
+/// # Errors
+/// As [`import`], and a file that cannot be read.
+pub fn import_file(schema: &Arc<Schema>, path: &Path) -> Result<CSet, DsgError> {
+    let cannot = |e: std::io::Error| DsgError::plain(format!("cannot read: {e}"));
+    let mut file = std::fs::File::open(path).map_err(cannot)?;
+    let mut first = [0u8; 1];
+    let n = file.read(&mut first).map_err(cannot)?;
+    if is_binary(&first[..n]) {
+        return Err(binary_form_error());
+    }
+    import_reader(schema, (&first[..n]).chain(file)).map_err(|e| match (e.position, std::fs::read(path)) {
+        (None, Ok(bytes)) => e.locate(&String::from_utf8_lossy(&bytes)),
+        _ => e,
+    })
+}
+
+fn read_with<'de, R: serde_json::de::Read<'de>>(
+    schema: &Arc<Schema>,
+    d: &mut serde_json::Deserializer<R>,
+) -> Result<CSet, DsgError> {
+    let cols = Cols::of(schema)?;
+    let mut r = Reader {
+        cols: &cols,
+        x: CSet::new(schema.clone()),
+        nodes: HashMap::new(),
+        parent_edges: HashMap::new(),
+        layer_ids: None,
+        layer_keys: None,
+        declared: None,
+        node_layers: Vec::new(),
+        edges: Vec::new(),
+        rest: Map::new(),
+    };
+    walk(&mut *d, &mut r)?;
+    d.end().map_err(|e| DsgError {
+        message: format!("invalid JSON: text after the scene graph ({e})"),
         path: String::new(),
         position: Some((e.line().max(1), e.column().max(1))),
+        steps: None,
     })?;
-    let cols = Cols::of(schema)?;
-    let mut r =
-        Reader { text, cols: &cols, x: CSet::new(schema.clone()), nodes: HashMap::new(), parent_edges: HashMap::new() };
-    r.read(doc)?;
+    r.read_edges()?;
     Ok(r.finish())
 }
 
@@ -63,12 +115,23 @@ struct NodeRef {
 }
 
 struct Reader<'a> {
-    text: &'a str,
     cols: &'a Cols,
     x: CSet,
     nodes: HashMap<u64, NodeRef>,
     /// The JSON records of the edges to each child node's parents.
     parent_edges: HashMap<u64, Vec<Json>>,
+    /// The layers the file declares (`layer_ids`, legacy; `layer_keys`, current).
+    layer_ids: Option<Json>,
+    layer_keys: Option<Json>,
+    /// The declared layers, once a node needed them (`None` while the file has declared none).
+    declared: Option<Vec<u64>>,
+    /// Each node's layer, checked again once the whole file is read (the layers may come
+    /// after the nodes).
+    node_layers: Vec<u64>,
+    /// The edge records (compact JSON), read once every node is known.
+    edges: Vec<Box<str>>,
+    /// The top-level fields other than nodes and edges.
+    rest: Map<String, Json>,
 }
 
 /// A path under construction, for errors.
@@ -84,10 +147,30 @@ fn key(k: &str) -> Step {
     Step::Key(k.into())
 }
 
+impl Sink for Reader<'_> {
+    fn node(&mut self, index: usize, record: Map<String, Json>) -> Result<(), DsgError> {
+        self.read_node(record, &[key("nodes"), Step::Index(index)])
+    }
+
+    fn edge(&mut self, _index: usize, record: Map<String, Json>) -> Result<(), DsgError> {
+        self.edges.push(Json::Object(record).to_string().into_boxed_str());
+        Ok(())
+    }
+
+    fn top_field(&mut self, name: String, value: Json) -> Result<(), DsgError> {
+        match name.as_str() {
+            "layer_ids" => self.layer_ids = Some(value.clone()),
+            "layer_keys" => self.layer_keys = Some(value.clone()),
+            _ => {}
+        }
+        self.rest.insert(name, value);
+        Ok(())
+    }
+}
+
 impl Reader<'_> {
     fn err(&self, path: &[Step], message: impl Into<String>) -> DsgError {
-        let (line, column) = line_col(self.text, path);
-        DsgError { message: message.into(), path: path_text(path), position: Some((line, column)) }
+        DsgError::at(path, message)
     }
 
     fn field<'j>(&self, m: &'j Map<String, Json>, name: &str, path: &[Step]) -> Result<&'j Json, DsgError> {
@@ -102,7 +185,7 @@ impl Reader<'_> {
         v.as_f64().ok_or_else(|| self.err(path, format!("expected a number, found {}", kind(v))))
     }
 
-    /// An object, taken apart (the reader consumes the document: no copies).
+    /// An object, taken apart (the reader consumes the record: no copies).
     fn take_obj(&self, v: Json, path: &[Step]) -> Result<Map<String, Json>, DsgError> {
         match v {
             Json::Object(m) => Ok(m),
@@ -110,34 +193,38 @@ impl Reader<'_> {
         }
     }
 
-    /// The array `name` of the top-level object, taken out of it.
-    fn take_array(&self, top: &mut Map<String, Json>, name: &str) -> Result<Vec<Json>, DsgError> {
-        match top.remove(name) {
-            Some(Json::Array(a)) => Ok(a),
-            Some(_) => Err(self.err(&[key(name)], format!("`{name}` must be an array"))),
-            None => Err(self.err(&[], format!("missing field `{name}`"))),
+    /// Checks every node's layer against the declared ones, then reads the edges (the file
+    /// may list them before the nodes) and keeps the other top-level fields.
+    fn read_edges(&mut self) -> Result<(), DsgError> {
+        let layers = self.layers()?;
+        for (i, layer) in self.node_layers.iter().enumerate() {
+            if !layers.contains(layer) {
+                let path = [key("nodes"), Step::Index(i), key("layer")];
+                return Err(self.err(&path, format!("layer {layer} is not among the file's layers {layers:?}")));
+            }
         }
-    }
-
-    fn read(&mut self, doc: Json) -> Result<(), DsgError> {
-        let mut top = self.take_obj(doc, &[])?;
-        let layers = self.layers(&top)?;
-        for (i, n) in self.take_array(&mut top, "nodes")?.into_iter().enumerate() {
-            self.node(n, &[key("nodes"), Step::Index(i)], &layers)?;
+        for (i, e) in std::mem::take(&mut self.edges).into_iter().enumerate() {
+            let record: Json = serde_json::from_str(&e).map_err(|e| DsgError::plain(e.to_string()))?;
+            self.edge(record, &[key("edges"), Step::Index(i)])?;
         }
-        for (i, e) in self.take_array(&mut top, "edges")?.into_iter().enumerate() {
-            self.edge(e, &[key("edges"), Step::Index(i)])?;
-        }
-        let rest = top;
+        let rest = std::mem::take(&mut self.rest);
         let g = self.x.add_part(self.cols.graph);
         self.x.set_attr(g, self.cols.graph_extra, json_value(&Json::Object(rest)));
         self.x.set_label(self.cols.graph, g, Some(Arc::from("graph")));
         Ok(())
     }
 
+    /// The layers declared so far, read once (`None` if the file has declared none yet).
+    fn declared(&mut self) -> Result<Option<&[u64]>, DsgError> {
+        if self.declared.is_none() && (self.layer_ids.is_some() || self.layer_keys.is_some()) {
+            self.declared = Some(self.layers()?);
+        }
+        Ok(self.declared.as_deref())
+    }
+
     /// The layer ids the file declares: `layer_ids` (legacy) or `layer_keys` (current).
-    fn layers(&self, top: &Map<String, Json>) -> Result<Vec<u64>, DsgError> {
-        let (name, list) = match (top.get("layer_ids"), top.get("layer_keys")) {
+    fn layers(&self) -> Result<Vec<u64>, DsgError> {
+        let (name, list) = match (&self.layer_ids, &self.layer_keys) {
             (Some(l), _) => ("layer_ids", l),
             (None, Some(l)) => ("layer_keys", l),
             (None, None) => {
@@ -158,8 +245,7 @@ impl Reader<'_> {
             .collect()
     }
 
-    fn node(&mut self, n: Json, path: &[Step], layers: &[u64]) -> Result<(), DsgError> {
-        let mut m = self.take_obj(n, path)?;
+    fn read_node(&mut self, mut m: Map<String, Json>, path: &[Step]) -> Result<(), DsgError> {
         let id_path = at(path, key("id"));
         let id = self.uint(self.field(&m, "id", path)?, &id_path)?;
         if i64::try_from(id).is_err() {
@@ -170,9 +256,10 @@ impl Reader<'_> {
         }
         let layer_path = at(path, key("layer"));
         let layer = self.uint(self.field(&m, "layer", path)?, &layer_path)?;
-        if !layers.contains(&layer) {
-            return Err(self.err(&layer_path, format!("layer {layer} is not among the file's layers {layers:?}")));
+        if let Some(layers) = self.declared()?.filter(|l| !l.contains(&layer)) {
+            return Err(DsgError::at(&layer_path, format!("layer {layer} is not among the file's layers {layers:?}")));
         }
+        self.node_layers.push(layer);
         let attrs_path = at(path, key("attributes"));
         let attrs = m.remove("attributes").ok_or_else(|| self.err(path, "missing field `attributes`"))?;
         let mut attrs = self.take_obj(attrs, &attrs_path)?;

@@ -22,7 +22,6 @@ pub fn import_text(a: &ImportArgs) -> Result<String, Failure> {
             format!("--name {:?}: an instance name is a letter or `_`, then letters, digits or `_`", a.name),
         ));
     }
-    let bytes = std::fs::read(file).map_err(|e| input_error(a.json, format!("{file}: cannot read: {e}")))?;
     let (ontology_text, schema) = ontology(a)?;
     let located = |e: spark_dsg::DsgError| {
         let sep = if e.position.is_some() { ":" } else { ": " };
@@ -31,7 +30,7 @@ pub fn import_text(a: &ImportArgs) -> Result<String, Failure> {
     let scene = if file.ends_with(".sparkdsg") {
         Err(spark_dsg::binary_form_error())
     } else {
-        spark_dsg::import_bytes(&schema, &bytes)
+        spark_dsg::import_file(&schema, Path::new(file))
     }
     .map_err(located)?;
     let mut text =
