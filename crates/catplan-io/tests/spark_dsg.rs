@@ -161,6 +161,40 @@ fn fields_the_ontology_has_no_column_for_round_trip() {
     assert!(out.contains("\"my_field\":{\"deep\":[1,2.5,null,\"x\"]}"));
 }
 
+/// The apartment with objects directly under its room (an edge room -> object, as Hydra may
+/// write): a new object in the room at no place, and an object both at a place and in the room.
+fn objects_under_the_room() -> String {
+    let mut doc: Json = serde_json::from_str(APARTMENT).unwrap();
+    let nodes = doc["nodes"].as_array().unwrap();
+    let room = nodes.iter().find(|n| n["layer"] == 4).unwrap()["id"].clone();
+    let object = nodes.iter().find(|n| n["attributes"]["type"] == "ObjectNodeAttributes").unwrap().clone();
+    let mut loose = object.clone();
+    loose["id"] = json!(object["id"].as_u64().unwrap() + 1000);
+    doc["nodes"].as_array_mut().unwrap().push(loose.clone());
+    for child in [&loose["id"], &object["id"]] {
+        let edge = json!({"source": room, "target": child, "info": {"type": "EdgeAttributes", "weight": 1.0, "weighted": false}});
+        doc["edges"].as_array_mut().unwrap().push(edge);
+    }
+    doc.to_string()
+}
+
+#[test]
+fn objects_directly_under_a_room_round_trip() {
+    let s = schema();
+    let text = objects_under_the_room();
+    let x = import(&s, &text).unwrap();
+    assert_eq!((count(&x, "Object"), count(&x, "ObjectInRoom"), count(&x, "ObjectAt")), (8, 2, 7));
+    same(&export(&x).unwrap(), &text);
+    // Through the `.cat` text as well.
+    let cat = format!("{ONTOLOGY}\n{}", catplan_lang::instance_text("scene", SCHEMA, &x));
+    let loaded = catplan_lang::load_source("scene.cat", cat);
+    assert!(loaded.diagnostics.is_empty(), "{}", catplan_lang::render_all(&loaded.sources, &loaded.diagnostics));
+    let back = &loaded.module.instance("scene").unwrap().cset;
+    assert!(is_isomorphic(&x, back, false));
+    same(&export(back).unwrap(), &text);
+    assert!(is_isomorphic(&import(&s, &export(back).unwrap()).unwrap(), &x, true));
+}
+
 /// The error of importing `text`, as `line:col: message (at path)`.
 fn error(text: &str) -> String {
     import(&schema(), text).map(|_| ()).unwrap_err().to_string()

@@ -98,8 +98,9 @@ pub(crate) const ROOM: usize = 3;
 pub(crate) const BUILDING: usize = 4;
 
 /// Part-of between layers: (child kind, parent kind, relation, child leg, parent leg).
-pub(crate) const PART_OF: [(usize, usize, &str, &str, &str); 4] = [
+pub(crate) const PART_OF: [(usize, usize, &str, &str, &str); 5] = [
     (OBJECT, PLACE, "ObjectAt", "at_object", "at_place"),
+    (OBJECT, ROOM, "ObjectInRoom", "in_room_object", "object_room"),
     (AGENT, PLACE, "AgentAt", "pose", "pose_place"),
     (PLACE, ROOM, "PlaceInRoom", "in_room_place", "in_room"),
     (ROOM, BUILDING, "RoomInBuilding", "in_building_room", "in_building"),
