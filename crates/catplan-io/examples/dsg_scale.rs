@@ -2,12 +2,23 @@
 //! made by `bench/gen_dsg.py`: `cargo run --release -p catplan-io --example dsg_scale -- FILE...`.
 //! (The CLI's import also writes the `.cat` text; its export first elaborates that text.)
 
-use catplan_io::spark_dsg::{export, import, summary, ONTOLOGY, SCHEMA};
+use catplan_io::spark_dsg::{export, import, import_file, summary, ONTOLOGY, SCHEMA};
 use std::time::Instant;
 
 fn main() {
     let loaded = catplan_lang::load_source("dsg.cat", ONTOLOGY);
     let schema = loaded.module.schema(SCHEMA).expect("the ontology").schema.clone();
+    // `--import-only FILE`: only JSON -> C-set, from the text read whole; `--stream-only FILE`:
+    // the same streamed from the file (peak memory measured from outside: `/usr/bin/time -f %M`).
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if let [flag, path] = args.as_slice() {
+        let x = match flag.as_str() {
+            "--import-only" => import(&schema, &std::fs::read_to_string(path).expect("readable")),
+            "--stream-only" => import_file(&schema, std::path::Path::new(path)),
+            _ => return eprintln!("usage: dsg_scale [--import-only | --stream-only] FILE | FILE..."),
+        };
+        return println!("{}", summary(&x.expect("a scene graph")));
+    }
     println!("| file | what | import (JSON -> C-set) | .cat text | export (C-set -> JSON) |");
     println!("|---|---|---|---|---|");
     for path in std::env::args().skip(1) {
