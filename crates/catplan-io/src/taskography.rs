@@ -318,7 +318,10 @@ impl Scene {
             if let Some((name, _, span)) = odd {
                 let (has, lacks) =
                     if flags.contains(name.as_str()) { (pddl_one, pddl_some) } else { (pddl_some, pddl_one) };
-                return Err(at(*span, format!("`{name}` has a `{has}` fact but no `{lacks}` fact: the two go together")));
+                return Err(at(
+                    *span,
+                    format!("`{name}` has a `{has}` fact but no `{lacks}` fact: the two go together"),
+                ));
             }
         }
         Ok(())
