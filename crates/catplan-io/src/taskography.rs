@@ -1,6 +1,7 @@
-//! Taskography rearrangement problems (v2, Agia et al., CoRL 2021) as instances of the ontology
-//! `examples/taskography/taskography.cat` ([`ONTOLOGY`]): [`import_problem`] reads a problem's
-//! PDDL text and writes its start state and goal as `.cat` text over the schema [`SCHEMA`].
+//! Taskography rearrangement and courier problems (v2, v3 with bag slots; Agia et al., CoRL 2021)
+//! as instances of the ontology `examples/taskography/taskography.cat` ([`ONTOLOGY`]):
+//! [`import_problem`] reads a problem's PDDL text and writes its start state and goal as `.cat`
+//! text over the schema [`SCHEMA`].
 
 use crate::pddl::names::{cat_ident, Names};
 use catplan_pddl::{parse_problem, Atom, Condition, InitElement, LineIndex, Name, Span, Term, Type};
@@ -31,8 +32,18 @@ pub const RULES: [&str; 12] = [
     "putiteminopeningreceptacle",
 ];
 
+/// The rules of courier problems (v3, with bag slots), besides [`RULES`].
+pub const BAG_RULES: [&str; 6] = [
+    "stowinbagoneslot",
+    "retrievefrombagoneslot",
+    "stowinbagtwoslot",
+    "retrievefrombagtwoslot",
+    "stowinbagthreeslot",
+    "retrievefrombagthreeslot",
+];
+
 /// Each rule's kept generators in the order of its PDDL action's parameters.
-const PDDL_PARAMETERS: [(&str, &[&str]); 10] = [
+const PDDL_PARAMETERS: [(&str, &[&str]); 16] = [
     ("gotoroom", &["a", "rs", "re", "ps", "pe", "ls", "le"]),
     ("gotoplace", &["a", "ps", "pe", "ls", "le", "r"]),
     ("gotolocation", &["a", "ls", "le", "p"]),
@@ -43,6 +54,12 @@ const PDDL_PARAMETERS: [(&str, &[&str]); 10] = [
     ("pickupiteminopeningreceptacle", &["a", "i", "r", "l"]),
     ("putiteminreceptacle", &["a", "i", "r", "l"]),
     ("putiteminopeningreceptacle", &["a", "i", "r", "l"]),
+    ("stowinbagoneslot", &["a", "i", "s"]),
+    ("retrievefrombagoneslot", &["a", "i", "s"]),
+    ("stowinbagtwoslot", &["a", "i", "s1", "s2"]),
+    ("retrievefrombagtwoslot", &["a", "i", "s1", "s2"]),
+    ("stowinbagthreeslot", &["a", "i", "s1", "s2", "s3"]),
+    ("retrievefrombagthreeslot", &["a", "i", "s1", "s2", "s3"]),
 ];
 
 /// The PDDL action `(gotoroom robot room6 ...)` of one plan step: a rule of the ontology and
@@ -82,15 +99,17 @@ enum Kind {
     Receptacle,
     Item,
     Agent,
+    Bagslot,
 }
 
-const KINDS: [(Kind, &str, &str); 6] = [
+const KINDS: [(Kind, &str, &str); 7] = [
     (Kind::Room, "room", "Room"),
     (Kind::Place, "place", "Place"),
     (Kind::Location, "location", "Location"),
     (Kind::Receptacle, "receptacle", "Receptacle"),
     (Kind::Item, "item", "Item"),
     (Kind::Agent, "agent", "Agent"),
+    (Kind::Bagslot, "bagslot", "Bagslot"),
 ];
 
 /// What a PDDL predicate becomes in the ontology.
@@ -107,7 +126,7 @@ enum Role {
 use Kind::*;
 
 /// The domain's predicates: name, argument types, and what each becomes.
-const PREDICATES: [(&str, &[Kind], Role); 16] = [
+const PREDICATES: [(&str, &[Kind], Role); 21] = [
     ("inroom", &[Agent, Room], Role::Derived),
     ("inplace", &[Agent, Place], Role::Derived),
     ("atlocation", &[Agent, Location], Role::Relation("AgentAt", &["agent", "agent_location"])),
@@ -124,12 +143,18 @@ const PREDICATES: [(&str, &[Kind], Role); 16] = [
     ("holdsany", &[Agent], Role::Relation("HandFull", &["hand_full"])),
     ("receptacleopeningtype", &[Receptacle], Role::Relation("Openable", &["openable"])),
     ("receptacleopened", &[Receptacle], Role::Relation("Opened", &["opened"])),
+    ("inslot", &[Item, Bagslot], Role::Relation("InSlot", &["slot_item", "slot"])),
+    ("slotholdsany", &[Bagslot], Role::Relation("SlotFull", &["slot_full"])),
+    ("smallitem", &[Item], Role::Relation("SmallItem", &["small"])),
+    ("mediumitem", &[Item], Role::Relation("MediumItem", &["medium"])),
+    ("largeitem", &[Item], Role::Relation("LargeItem", &["large"])),
 ];
 
 /// The predicates a goal may use: those whose facts the actions change.
-const GOAL_PREDICATES: [&str; 5] = ["atlocation", "itematlocation", "inreceptacle", "holds", "receptacleopened"];
+const GOAL_PREDICATES: [&str; 6] =
+    ["atlocation", "itematlocation", "inreceptacle", "holds", "receptacleopened", "inslot"];
 
-/// The `.cat` text of a Taskography v2 problem: the instance `start` (its objects, part-of
+/// The `.cat` text of a Taskography v2 or v3 problem: the instance `start` (its objects, part-of
 /// links and facts) and a problem named after the PDDL one, with its goal and all the rules.
 /// The text imports nothing: put the ontology ([`ONTOLOGY`]) before it or `import` it.
 pub fn import_problem(src: &str) -> Result<String, TaskographyError> {
@@ -146,7 +171,7 @@ pub fn import_problem(src: &str) -> Result<String, TaskographyError> {
             InitElement::Atom(atom) => scene.fact(atom, &at)?,
             InitElement::Not { .. } => {} // the closed world says so already
             InitElement::FunctionValue { span, .. } => {
-                return Err(at(*span, "a Taskography v2 problem has no functions".into()))
+                return Err(at(*span, "a Taskography problem has no functions".into()))
             }
             InitElement::Unsupported(u) => {
                 return Err(at(u.span, format!("{} is not supported", u.kind.description())))
@@ -161,10 +186,14 @@ pub fn import_problem(src: &str) -> Result<String, TaskographyError> {
     scene.items_near_their_receptacles(&at)?;
     scene.some_facts_match(&at)?;
     let name = cat_ident(problem.name.original());
+    let mut rules = RULES.to_vec();
+    if scene.order.iter().any(|o| o.1 == Kind::Bagslot) {
+        rules.extend(BAG_RULES);
+    }
     let _ = writeln!(
         text,
         "\nproblem {name} : {SCHEMA} {{\n  init start\n  rules {}\n  named\n  goal {{",
-        RULES.join(", ")
+        rules.join(", ")
     );
     text.push_str(&goal);
     text.push_str("  }\n}\n");
@@ -205,7 +234,7 @@ impl Scene {
                 at(
                     o.name.span(),
                     format!(
-                        "`{}`: the type of an object is one of agent, room, place, location, receptacle, item",
+                        "`{}`: the type of an object is one of agent, room, place, location, receptacle, item, bagslot",
                         o.name
                     ),
                 )
@@ -252,7 +281,7 @@ impl Scene {
 
     fn predicate(atom: &Atom, at: &At<'_>) -> Result<(&'static [Kind], Role), TaskographyError> {
         PREDICATES.iter().find(|p| p.0 == atom.predicate.as_str()).map(|p| (p.1, p.2)).ok_or_else(|| {
-            at(atom.predicate.span(), format!("`{}` is not a predicate of Taskography v2", atom.predicate))
+            at(atom.predicate.span(), format!("`{}` is not a predicate of Taskography v2 or v3", atom.predicate))
         })
     }
 
@@ -304,16 +333,20 @@ impl Scene {
         Ok(())
     }
 
-    /// Checks that `holdsany` and `inanyreceptacle` say exactly "some `holds` / `inreceptacle`
-    /// fact exists" (the ontology's rules keep `HandFull` and `Stowed` so).
+    /// Checks that `holdsany`, `inanyreceptacle` and `slotholdsany` say exactly "some `holds` /
+    /// `inreceptacle` / `inslot` fact exists" (the ontology's rules keep `HandFull`, `Stowed`
+    /// and `SlotFull` so).
     fn some_facts_match(&self, at: &At<'_>) -> Result<(), TaskographyError> {
-        for (one, some, pddl_one, pddl_some) in
-            [("HandFull", "Holds", "holdsany", "holds"), ("Stowed", "ItemIn", "inanyreceptacle", "inreceptacle")]
-        {
-            let of = |ob: &str| -> HashSet<&str> {
-                self.relations.iter().filter(|r| r.0 == ob).map(|r| r.2[0].as_str()).collect()
+        // (flag, facts, the facts' leg the flag is about, PDDL names)
+        for (one, some, leg, pddl_one, pddl_some) in [
+            ("HandFull", "Holds", 0, "holdsany", "holds"),
+            ("Stowed", "ItemIn", 0, "inanyreceptacle", "inreceptacle"),
+            ("SlotFull", "InSlot", 1, "slotholdsany", "inslot"),
+        ] {
+            let of = |ob: &str, leg: usize| -> HashSet<&str> {
+                self.relations.iter().filter(|r| r.0 == ob).map(|r| r.2[leg].as_str()).collect()
             };
-            let (flags, facts) = (of(one), of(some));
+            let (flags, facts) = (of(one, 0), of(some, leg));
             let odd = self.order.iter().find(|o| flags.contains(o.0.as_str()) != facts.contains(o.0.as_str()));
             if let Some((name, _, span)) = odd {
                 let (has, lacks) =
@@ -399,7 +432,7 @@ impl Scene {
                 };
                 format!("item_class = {}, item_size = {}", quoted(class), quoted(size))
             }
-            Room | Agent => String::new(),
+            Room | Agent | Bagslot => String::new(),
         })
     }
 }

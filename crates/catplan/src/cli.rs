@@ -167,7 +167,7 @@ pub enum ImportFormat {
     Pddl,
     /// A Spark-DSG scene graph in its JSON form (as Hydra writes it).
     SparkDsg,
-    /// A Taskography v2 rearrangement problem (PDDL), as an instance of taskography.cat.
+    /// A Taskography v2 rearrangement or v3 courier problem (PDDL), as an instance of taskography.cat.
     Taskography,
 }
 

@@ -137,6 +137,62 @@ fn tiny10_problem2_searches_no_more_than_twice_the_pddl_route() {
     assert!(categorical <= 2 * pddl, "categorical {categorical} expansions, PDDL {pddl}");
 }
 
+/// A courier problem (v3: ten bag slots) from the shared benchmark imports with the bag rules
+/// and plans. Before the ontology had bag slots the import refused it (`bagslot1`: an unknown
+/// type).
+#[test]
+fn a_v3_courier_problem_imports_and_plans() {
+    let dir =
+        concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/benchmarks/taskography/taskographyv3tiny10bagslots10");
+    if !std::path::Path::new(dir).is_dir() {
+        assert!(std::env::var("CI").as_deref() != Ok("true"), "{dir} is missing under CI=true");
+        eprintln!("NOTE: the Taskography benchmark is not at {dir}: not checked");
+        return;
+    }
+    let cat = tmp("v3_problem2.cat");
+    let (code, _, err) = catplan(&["import", "--from", "taskography", &format!("{dir}/problem2.pddl"), "-o", &cat]);
+    assert_eq!(code, 0, "{err}");
+    let text = std::fs::read_to_string(&cat).unwrap();
+    assert!(text.contains("stowinbagthreeslot") && text.contains(" : Bagslot"), "no bag in the import");
+    let (code, _, err) = catplan(&["check", &cat]);
+    assert!(code == 0 && !err.contains("warning"), "{err}");
+    let (code, _, err) = catplan(&["plan", &cat]);
+    assert_eq!(code, 0, "{err}");
+}
+
+/// The bag's rules: a medium item fills two distinct slots, a small one a third; the optimal
+/// plan picks up and stows each (4 steps).
+#[test]
+fn items_fill_bag_slots_by_their_size() {
+    let problem = "(define (problem bag) (:domain taskographyv3tiny10bagslots10)
+ (:objects robot - agent room1 - room place1 - place loc1 - location receptacle1_table - receptacle
+  item1_cup_smallitem item2_vase_mediumitem - item bagslot1 bagslot2 bagslot3 - bagslot)
+ (:init (placeinroom place1 room1) (locationinplace loc1 place1) (roomplace place1 room1)
+  (placelocation loc1 place1) (receptacleatlocation receptacle1_table loc1) (atlocation robot loc1)
+  (inroom robot room1) (inplace robot place1) (itematlocation item1_cup_smallitem loc1)
+  (itematlocation item2_vase_mediumitem loc1) (smallitem item1_cup_smallitem) (mediumitem item2_vase_mediumitem))
+ (:goal (and (inslot item2_vase_mediumitem bagslot1) (inslot item1_cup_smallitem bagslot3))))";
+    let (input, cat) = (tmp("bag.pddl"), tmp("bag.cat"));
+    std::fs::write(&input, problem).unwrap();
+    let (code, _, err) = catplan(&["import", "--from", "taskography", &input, "-o", &cat]);
+    assert_eq!(code, 0, "{err}");
+    let (code, plan, err) = catplan(&["plan", &cat, "--optimal"]);
+    assert_eq!(code, 0, "{err}");
+    let mut steps: Vec<String> = pddl_plan(&plan).lines().map(str::to_string).collect();
+    assert_eq!(steps.len(), 4, "{steps:?}");
+    steps.sort();
+    assert_eq!(steps[0], "(pickupitemnoreceptacle robot item1_cup_smallitem loc1)");
+    assert_eq!(steps[2], "(stowinbagoneslot robot item1_cup_smallitem bagslot3)");
+    assert!(
+        [
+            "(stowinbagtwoslot robot item2_vase_mediumitem bagslot1 bagslot2)",
+            "(stowinbagtwoslot robot item2_vase_mediumitem bagslot2 bagslot1)"
+        ]
+        .contains(&steps[3].as_str()),
+        "{steps:?}"
+    );
+}
+
 #[test]
 fn the_shipped_ontology_checks_without_warnings() {
     let (code, _, err) = catplan(&["check", "examples/taskography/taskography.cat"]);
