@@ -3,7 +3,7 @@
 //! -> import and the written `.cat` give isomorphic C-sets, and bad files get located errors.
 
 use catplan_core::{is_isomorphic, CSet, Schema};
-use catplan_io::spark_dsg::{export, import, import_bytes, ONTOLOGY, SCHEMA};
+use catplan_io::spark_dsg::{export, import, import_bytes, import_reader, ONTOLOGY, SCHEMA};
 use serde_json::{json, Value as Json};
 use std::sync::Arc;
 
@@ -161,6 +161,40 @@ fn fields_the_ontology_has_no_column_for_round_trip() {
     assert!(out.contains("\"my_field\":{\"deep\":[1,2.5,null,\"x\"]}"));
 }
 
+/// The apartment with objects directly under its room (an edge room -> object, as Hydra may
+/// write): a new object in the room at no place, and an object both at a place and in the room.
+fn objects_under_the_room() -> String {
+    let mut doc: Json = serde_json::from_str(APARTMENT).unwrap();
+    let nodes = doc["nodes"].as_array().unwrap();
+    let room = nodes.iter().find(|n| n["layer"] == 4).unwrap()["id"].clone();
+    let object = nodes.iter().find(|n| n["attributes"]["type"] == "ObjectNodeAttributes").unwrap().clone();
+    let mut loose = object.clone();
+    loose["id"] = json!(object["id"].as_u64().unwrap() + 1000);
+    doc["nodes"].as_array_mut().unwrap().push(loose.clone());
+    for child in [&loose["id"], &object["id"]] {
+        let edge = json!({"source": room, "target": child, "info": {"type": "EdgeAttributes", "weight": 1.0, "weighted": false}});
+        doc["edges"].as_array_mut().unwrap().push(edge);
+    }
+    doc.to_string()
+}
+
+#[test]
+fn objects_directly_under_a_room_round_trip() {
+    let s = schema();
+    let text = objects_under_the_room();
+    let x = import(&s, &text).unwrap();
+    assert_eq!((count(&x, "Object"), count(&x, "ObjectInRoom"), count(&x, "ObjectAt")), (8, 2, 7));
+    same(&export(&x).unwrap(), &text);
+    // Through the `.cat` text as well.
+    let cat = format!("{ONTOLOGY}\n{}", catplan_lang::instance_text("scene", SCHEMA, &x));
+    let loaded = catplan_lang::load_source("scene.cat", cat);
+    assert!(loaded.diagnostics.is_empty(), "{}", catplan_lang::render_all(&loaded.sources, &loaded.diagnostics));
+    let back = &loaded.module.instance("scene").unwrap().cset;
+    assert!(is_isomorphic(&x, back, false));
+    same(&export(back).unwrap(), &text);
+    assert!(is_isomorphic(&import(&s, &export(back).unwrap()).unwrap(), &x, true));
+}
+
 /// The error of importing `text`, as `line:col: message (at path)`.
 fn error(text: &str) -> String {
     import(&schema(), text).map(|_| ()).unwrap_err().to_string()
@@ -203,6 +237,42 @@ fn bad_files_get_located_errors() {
     assert!(e.contains("expected a number, found the string \"heavy\" (at $.edges[0].info.weight)"), "{e}");
     let e = error("[1, 2]");
     assert_eq!(e, "1:1: expected an object, found an array (at $)");
+}
+
+/// A reader that hands out a few bytes at a time, as a file or a pipe may.
+struct Trickle<'a>(&'a [u8]);
+
+impl std::io::Read for Trickle<'_> {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = buf.len().min(7).min(self.0.len());
+        buf[..n].copy_from_slice(&self.0[..n]);
+        self.0 = &self.0[n..];
+        Ok(n)
+    }
+}
+
+#[test]
+fn a_streamed_file_reads_as_the_text_does_and_its_errors_locate_in_the_text() {
+    let s = schema();
+    let streamed = import_reader(&s, Trickle(APARTMENT.as_bytes())).unwrap();
+    assert!(is_isomorphic(&streamed, &import(&s, APARTMENT).unwrap(), true));
+    same(&export(&streamed).unwrap(), APARTMENT);
+    // Export writes `edges` before `nodes` (sorted keys): the stream keeps the edges until the
+    // nodes are read.
+    let exported = export(&streamed).unwrap();
+    assert!(exported.find("\"edges\"") < exported.find("\"nodes\""));
+    assert!(is_isomorphic(&import_reader(&s, Trickle(exported.as_bytes())).unwrap(), &streamed, true));
+    // An error found once its value is read: the path now, the line and column from the text.
+    let dangling = APARTMENT.replacen("\"target\":8070450532247928850", "\"target\":17", 1);
+    let e = import_reader(&s, Trickle(dangling.as_bytes())).unwrap_err();
+    assert_eq!((e.position, e.path.as_str()), (None, "$.edges[0].target"));
+    assert_eq!(e.clone().locate(&dangling), import(&s, &dangling).unwrap_err());
+    assert!(e.locate(&dangling).position.is_some());
+    // Syntax errors carry serde_json's line and column at once.
+    let e = import_reader(&s, Trickle(&APARTMENT.as_bytes()[..1000])).unwrap_err();
+    assert_eq!(e.position, Some((1, 1000)), "{e}");
+    let e = import_reader(&s, Trickle(b"{\"nodes\": [], \"edges\": [], \"layer_ids\": [2]} 7")).unwrap_err();
+    assert!(e.to_string().contains("text after the scene graph"), "{e}");
 }
 
 #[test]
