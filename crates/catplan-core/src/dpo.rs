@@ -64,6 +64,11 @@ fn offsets(x: &CSet) -> Vec<usize> {
 
 /// Rewrites `x` at `m` (the gluing conditions must already hold).
 pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+    let cost = rule.cost_at(&|t, i| m.var(t, i)).map_err(|message| {
+        let violations = vec![crate::rewrite::Violation::Cost { message }];
+        let descriptions = violations.iter().map(|v| v.describe_in(rule, &x)).collect();
+        RewriteError::NotApplicable { violations, descriptions }
+    })?;
     let schema = x.schema().clone();
     let s = &*schema;
     let mut h = x;
@@ -155,7 +160,7 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
         .map(|&sl| tr.slots[sl])
         .filter(|&(_, id)| id != UNDEF)
         .collect();
-    Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves })
+    Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves, cost })
 }
 
 /// Names what the rewrite created after the effect's generators and a serial new in this

@@ -73,8 +73,10 @@ pub struct Rule {
     pub guards: Vec<Expr>,
     /// Computed attributes of `R` parts.
     pub updates: Vec<Update>,
-    /// The cost of one application (default 1).
+    /// The cost of one application (default 1); with [`Rule::cost_expr`], a lower bound of it.
     pub cost: f64,
+    /// The cost as an expression over `L`'s variables, evaluated per match (`cost ?d`).
+    pub cost_expr: Option<Expr>,
     /// Per object type, per `L` part: whether `l` hits it (kept) or not (deleted).
     kept: Vec<Vec<bool>>,
     /// Whether a rewrite must respect the schema's keys (see [`Rule::without_keys`]).
@@ -166,6 +168,11 @@ pub enum Violation {
         /// Why (division by zero, overflow, a type error).
         message: String,
     },
+    /// The rule's cost (`cost ?d`) has no value at this match, or a negative one.
+    Cost {
+        /// Why.
+        message: String,
+    },
     /// The result would have two parts agreeing on every leg of a uniqueness declaration that
     /// is a key (or, for one on all legs, two existing parts that a merge makes equal).
     Key {
@@ -241,6 +248,7 @@ impl Violation {
                 Some(u) => format!("computing `{}`: {message}", s.attr(u.attr).name),
                 None => format!("computing update {}: {message}", index + 1),
             },
+            Violation::Cost { message } => format!("computing the cost: {message}"),
             Violation::Key { unique, parts } => key_text(rule, x, *unique, *parts),
             Violation::Nac { index } => format!("negative application condition {} holds", index + 1),
             Violation::Guard { index } => format!("guard {} does not hold", index + 1),
@@ -398,6 +406,8 @@ pub struct Rewritten {
     pub rhs_images: Vec<Vec<Part>>,
     /// Renumberings done by removals, in order: part `from` of `ob` now has id `to`.
     pub moves: Vec<(ObId, Part, Part)>,
+    /// What this step costs ([`Rule::cost_at`] the match).
+    pub cost: f64,
 }
 
 impl Rewritten {
@@ -456,10 +466,47 @@ impl Rule {
             guards: Vec::new(),
             updates: Vec::new(),
             cost: 1.0,
+            cost_expr: None,
             kept,
             keys: true,
             created_names,
         })
+    }
+
+    /// The cost of one application at a match (`var` gives the value the match binds to each
+    /// variable of `L`): [`Rule::cost`], or the value of [`Rule::cost_expr`].
+    ///
+    /// # Errors
+    /// The cost expression has no value, is not a number, or is negative or not finite.
+    pub fn cost_at(&self, var: &dyn Fn(AttrTypeId, u32) -> Option<Value>) -> Result<f64, String> {
+        let Some(e) = &self.cost_expr else { return Ok(self.cost) };
+        let c = match e.eval(var).map_err(|err| err.to_string())? {
+            Value::Int(i) => i as f64,
+            Value::Float(f) => f,
+            v => return Err(format!("the cost is {v}, not a number")),
+        };
+        if c.is_finite() && c >= 0.0 {
+            Ok(c)
+        } else {
+            Err(format!("the cost is {c}; costs must be finite and non-negative"))
+        }
+    }
+
+    /// The cost at a match where it evaluates, else its lower bound [`Rule::cost`] (for
+    /// relaxations, whose matches may not know every value).
+    pub fn cost_or_bound(&self, var: &dyn Fn(AttrTypeId, u32) -> Option<Value>) -> f64 {
+        self.cost_at(var).unwrap_or(self.cost).max(self.cost)
+    }
+
+    /// Whether every application costs the same, [`Rule::cost`] (no cost expression).
+    pub fn has_fixed_cost(&self) -> bool {
+        self.cost_expr.is_none()
+    }
+
+    /// Why the cost fails at a match, if it does.
+    fn cost_violation(&self, var: &dyn Fn(AttrTypeId, u32) -> Option<Value>) -> Option<Violation> {
+        self.cost_expr.as_ref()?;
+        self.cost_at(var).err().map(|message| Violation::Cost { message })
     }
 
     /// The base of the name of a part `R` creates (`q`, `q.part_is`), if it has one: the
@@ -725,6 +772,7 @@ impl Rule {
             self.attr_conflict(&get, &var),
             checks.merge_violation(x, &get),
             EffectChecks::eval_violation(self, &var),
+            self.cost_violation(&var),
             checks.key_violation(self, x, &get),
         ]
         .into_iter()
@@ -770,6 +818,8 @@ pub struct Rejections {
     pub merge_conflict: u64,
     /// Rejected because a computed value fails (division by zero, overflow).
     pub eval: u64,
+    /// Rejected because the cost expression fails or is negative.
+    pub cost: u64,
     /// Rejected because the result would break a key.
     pub key: u64,
     /// Rejected by each NAC.
@@ -865,6 +915,7 @@ impl CompiledRule<'_> {
                             Violation::AttrConflict { .. } => s.attr_conflict += 1,
                             Violation::MergeConflict { .. } => s.merge_conflict += 1,
                             Violation::Eval { .. } => s.eval += 1,
+                            Violation::Cost { .. } => s.cost += 1,
                             Violation::Key { .. } => s.key += 1,
                             Violation::Nac { index } => s.nac[*index] += 1,
                             Violation::Guard { index } => s.guard[*index] += 1,
@@ -914,7 +965,9 @@ impl CompiledRule<'_> {
         if let Some(index) = rule.guards.iter().position(|g| !g.holds(&var)) {
             return Some(Violation::Guard { index });
         }
-        EffectChecks::eval_violation(rule, &var).or_else(|| self.effects.key_violation(rule, x, &get))
+        EffectChecks::eval_violation(rule, &var)
+            .or_else(|| rule.cost_violation(&var))
+            .or_else(|| self.effects.key_violation(rule, x, &get))
     }
 
     /// Calls `f` with each extension of a match of `L` in `x` (`get` gives each `L` part's

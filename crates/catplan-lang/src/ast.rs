@@ -458,7 +458,7 @@ impl Rule {
     }
 
     /// Returns the cost, if given (the parser reports a second one).
-    pub fn cost(&self) -> Option<&Literal> {
+    pub fn cost(&self) -> Option<&Expr> {
         self.clauses.iter().find_map(|c| match c {
             RuleClause::Cost(c) => Some(&c.value),
             _ => None,
@@ -477,7 +477,7 @@ pub enum RuleClause {
     Set(SetClause),
     /// `nonmonic x, y`
     Nonmonic(NonmonicClause),
-    /// `cost NUMBER`
+    /// `cost EXPR`
     Cost(CostClause),
     /// A clause that could not be parsed (already reported).
     Error(Span),
@@ -558,11 +558,12 @@ pub struct NonmonicClause {
     pub span: Span,
 }
 
-/// `cost NUMBER`: the cost of applying the rule.
+/// `cost EXPR`: the cost of applying the rule, a number or an expression over the match's
+/// values (`cost ?d`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct CostClause {
-    /// The cost, an [`LitValue::Int`] or [`LitValue::Float`].
-    pub value: Literal,
+    /// The cost.
+    pub value: Expr,
     /// The whole clause.
     pub span: Span,
 }

@@ -109,7 +109,7 @@ impl Printer {
             RuleClause::Where(w) => self.line(&format!("where {}", print_expr(&w.expr))),
             RuleClause::Set(s) => self.line(&format!("set {} = {}", path_term(&s.target), print_expr(&s.value))),
             RuleClause::Nonmonic(n) => self.line(&format!("nonmonic {}", names(&n.names))),
-            RuleClause::Cost(c) => self.line(&format!("cost {}", literal(&c.value.value))),
+            RuleClause::Cost(c) => self.line(&format!("cost {}", print_expr(&c.value))),
             RuleClause::Error(_) => self.line("# <error>"),
         }
     }

@@ -122,7 +122,8 @@ fn rule_clause() -> impl Strategy<Value = RuleClause> {
 fn cost() -> impl Strategy<Value = RuleClause> {
     let value = prop_oneof![any::<i64>().prop_map(LitValue::Int), (0.0..1e6f64).prop_map(LitValue::Float),];
     value.prop_map(|value| {
-        RuleClause::Cost(CostClause { value: Literal { value, span: Span::default() }, span: Span::default() })
+        let value = Expr::Lit(Literal { value, span: Span::default() });
+        RuleClause::Cost(CostClause { value, span: Span::default() })
     })
 }
 

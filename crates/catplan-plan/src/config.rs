@@ -184,7 +184,10 @@ impl SearchConfig {
             Algorithm::Ucs => true,
             Algorithm::Astar => admissible,
             Algorithm::Wastar => admissible && self.weight <= 1.0,
-            Algorithm::Bfs => problem.rules.windows(2).all(|w| w[0].cost == w[1].cost),
+            Algorithm::Bfs => {
+                problem.rules.iter().all(|r| r.has_fixed_cost())
+                    && problem.rules.windows(2).all(|w| w[0].cost == w[1].cost)
+            }
             Algorithm::Gbfs | Algorithm::LazyGbfs | Algorithm::Dfs => false,
         }
     }

@@ -180,12 +180,12 @@ impl<'p> Replayer<'p> {
             why: e.to_string(),
         })?;
         self.state = rw.state;
+        self.cost += rw.cost;
         // Labels do not change matches or part ids: the same match rewrites the identified copy.
         self.identified = r
             .rewrite(&self.identified, m)
             .map_err(|e| ValidationError::Rewrite { step, rule: r.name.clone(), why: e.to_string() })?
             .state;
-        self.cost += r.cost;
         self.steps.push(st.clone());
         Ok(st)
     }

@@ -98,6 +98,16 @@ pub(crate) fn guard(cx: &mut Cx<'_>, scope: &mut Scope<'_>, env: &Env<'_>, e: &a
     None
 }
 
+/// A rule's `cost` expression: must be a number.
+pub(crate) fn number(cx: &mut Cx<'_>, scope: &mut Scope<'_>, env: &Env<'_>, e: &ast::Expr) -> Option<Expr> {
+    let (x, ty) = translate(cx, scope, env, e)?;
+    if ty.numeric() {
+        return Some(x);
+    }
+    let msg = format!("a rule's cost must be a number, but this is {}", a(ty));
+    mismatch(cx, scope, e.span(), msg, a(ty)).map(|(x, _)| x)
+}
+
 /// A `set` value for an attribute of type `want` (`target` names it for messages).
 pub(crate) fn value(
     cx: &mut Cx<'_>,

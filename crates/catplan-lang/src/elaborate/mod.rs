@@ -9,6 +9,7 @@
 mod apart;
 mod condition;
 mod context;
+mod cost;
 mod expr;
 mod instance;
 mod invent;

@@ -106,6 +106,8 @@ pub struct RuleDef {
     pub nac_spans: Vec<Span>,
     /// Where each `where` guard (in order) was written.
     pub guard_spans: Vec<Span>,
+    /// Where its `cost` expression was written, if the cost reads the match (`cost ?d`).
+    pub cost_span: Option<Span>,
     /// Where its name was written.
     pub span: Span,
 }

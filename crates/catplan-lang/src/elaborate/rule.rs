@@ -12,8 +12,8 @@ use super::context::{quoted_list, Cx};
 use super::expr::{self, Env};
 use super::module::{schema_ref, ItemKind, Items, Module, RuleDef, SchemaDef};
 use super::presentation::{induced, part_terms, Block, Built, Rhs, Scope};
-use super::{apart, condition, invent, vacuous};
-use crate::ast::{self, BlockKind, LitValue, Stmt};
+use super::{apart, condition, cost, invent, vacuous};
+use crate::ast::{self, BlockKind, Stmt};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
 use crate::suggest::did_you_mean;
@@ -180,30 +180,13 @@ pub(crate) fn elaborate(
         }
     }
     if let Some(c) = r.cost() {
-        let v = match c.value {
-            LitValue::Int(n) => n as f64,
-            LitValue::Float(x) => x,
-            _ => f64::NAN,
-        };
-        if v.is_finite() && v >= 0.0 {
-            rule.cost = v;
-        } else {
-            cx.report(
-                Diagnostic::error(
-                    codes::BAD_COST,
-                    format!("a rule's cost cannot be {}", cx.text(c.span)),
-                    c.span,
-                    "negative",
-                )
-                .with_help("costs are finite numbers, zero or more; the planner adds them up along a plan"),
-            );
-            failed = true;
-        }
+        failed |= !cost::elaborate(cx, &mut scope, &env, c, &mut rule);
     }
     if failed || scope.failed {
         return None;
     }
     let i_names = names_of(&scope, &ib);
+    let cost_span = r.cost().filter(|_| rule.cost_expr.is_some()).map(|c| c.span());
     Some(RuleDef {
         name: r.name.text.clone(),
         schema: sdef.name.clone(),
@@ -215,6 +198,7 @@ pub(crate) fn elaborate(
         forbid: (0..forbids.len()).map(|f| scope.names_of(FORBID + f)).collect(),
         nac_spans,
         guard_spans: r.guards().map(|g| g.span()).collect(),
+        cost_span,
         span: r.name.span,
     })
 }

@@ -1,7 +1,7 @@
 //! Parsing `rule NAME [: Schema] { ... }` and its clauses.
 
 use super::{ListStyle, PResult, Parser, Sep};
-use crate::ast::{Block, BlockKind, CostClause, LitValue, NonmonicClause, Rule, RuleClause, SetClause, WhereClause};
+use crate::ast::{Block, BlockKind, CostClause, NonmonicClause, Rule, RuleClause, SetClause, WhereClause};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
 use crate::token::TokenKind;
@@ -91,13 +91,11 @@ impl Parser {
 
     fn cost_clause(&mut self) -> PResult<CostClause> {
         let start = self.bump().span;
-        if !matches!(self.peek().kind, TokenKind::Int(_) | TokenKind::Float(_) | TokenKind::Minus)
-            || self.at_line_start()
-        {
-            return Err(self.error_expected("a number", Some("a rule's cost is a number, as in `cost 1`")));
+        let help = "a rule's cost is a number or an expression over the match's values, as in `cost 1` or `cost ?d`";
+        if self.at_line_start() {
+            return Err(self.error_expected("a cost", Some(help)));
         }
-        let value = self.number_or_string()?;
-        debug_assert!(matches!(value.value, LitValue::Int(_) | LitValue::Float(_)));
+        let value = self.expr()?;
         Ok(CostClause { value, span: self.span_from(start) })
     }
 

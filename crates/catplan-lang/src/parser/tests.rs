@@ -112,7 +112,7 @@ fn rule_clauses_in_any_order() {
          nonmonic x, y\n forbid { a : A }\n forbid { b : B }\n add { x.f = y.f }\n delete { }\n}",
     );
     assert_eq!(r.schema.as_ref().unwrap().text, "S");
-    assert!(matches!(r.cost().unwrap().value, LitValue::Float(c) if c == 2.5));
+    assert!(matches!(r.cost().unwrap(), Expr::Lit(Literal { value: LitValue::Float(c), .. }) if *c == 2.5));
     assert_eq!(r.blocks(BlockKind::Forbid).count(), 2);
     assert_eq!(r.stmts(BlockKind::Keep).count(), 1);
     assert_eq!(r.stmts(BlockKind::Add).count(), 1);
@@ -221,7 +221,7 @@ fn integer_extremes() {
 
 #[test]
 fn several_errors_in_one_file() {
-    let src = "schema S {\n hom f : A\n hom g : A -> B\n ob 3\n}\nrule r { kep { } cost x }\ninstance i : S { x :: A }";
+    let src = "schema S {\n hom f : A\n hom g : A -> B\n ob 3\n}\nrule r { kep { } cost }\ninstance i : S { x :: A }";
     assert_eq!(
         codes_of(src),
         [

@@ -211,6 +211,10 @@ fn frame_rule(rule: &Rule, fs: &FrameSchema, changing: &[bool]) -> Result<Rule, 
     framed.monic = rule.monic.clone();
     framed.shared = rule.shared.clone();
     let bound = var_sources(rule.lhs(), changing);
+    if rule.cost_expr.as_ref().is_some_and(|c| reads_slots(c, &bound)) {
+        return Err("a rule's cost reads an attribute that rules change");
+    }
+    framed.cost_expr = rule.cost_expr.clone();
     framed.guards = rule.guards.iter().filter(|g| !reads_slots(g, &bound)).cloned().collect();
     for n in rule.nacs() {
         let nn = retype(&n.n, fs);

@@ -121,6 +121,9 @@ pub(crate) struct GroundTask {
     pub(crate) avoid: Rows,
     /// Per action: its rule.
     pub(crate) rule_of: Vec<u32>,
+    /// Per action: its cost (the rule's cost expression at its match, which reads only
+    /// values that never change).
+    pub(crate) cost: Vec<f64>,
     /// Per action: its match in the universe, flattened ([`Successors::flatten`]).
     pub(crate) images: Vec<Box<[Part]>>,
     /// Per object type: whether it is a fact type, and its legs.
@@ -186,6 +189,7 @@ impl GroundTask {
             goal_forbid: Rows::new(),
             avoid: Rows::new(),
             rule_of: Vec::new(),
+            cost: Vec::new(),
             images: Vec::new(),
             legs,
             universe: CSet::new(fp.schema.clone()),
@@ -235,6 +239,8 @@ impl GroundTask {
                     ControlFlow::Continue(())
                 });
             }
+            // A cost that fails or is negative makes the match not applicable.
+            let Ok(cost) = g.problem.rules[rule].cost_at(&var) else { continue };
             if sets.iter().any(Vec::is_empty) {
                 continue;
             }
@@ -252,6 +258,7 @@ impl GroundTask {
             self.del.push((g.fluents)(&a.del));
             self.add.push((g.fluents)(&a.add));
             self.rule_of.push(a.rule);
+            self.cost.push(cost);
             self.images.push(a.images);
             if !self.values.is_empty() {
                 let some = !ops.conds.is_empty() || !ops.writes.is_empty();
@@ -324,6 +331,11 @@ impl GroundTask {
             }
         }
         self.by_pivot = pivot.transpose(self.n_fluents);
+    }
+
+    /// What ground action `a` costs.
+    pub(crate) fn cost_of(&self, a: usize) -> f64 {
+        self.cost[a]
     }
 
     /// The number of ground actions.

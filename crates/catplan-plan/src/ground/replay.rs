@@ -43,8 +43,8 @@ pub(crate) fn replay(problem: &Problem, task: &GroundTask, actions: &[u32]) -> R
         steps.push(step_of(problem, rule, &m, &full));
         let rw =
             r.rewrite(&full, &m).map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?;
+        cost += rw.cost;
         full = rw.state;
-        cost += r.cost;
     }
     if !GoalChecker::new(&problem.goal).holds(&full) {
         return Err(PlanError::Internal("the ground plan does not reach the goal".into()));

@@ -250,7 +250,8 @@ struct ActionCosts {
 impl ActionCosts {
     /// The costs of ground actions costing `each` (the goal actions last, from `first_goal`).
     fn new(each: Vec<f64>, first_goal: usize, rules: &[Rule]) -> ActionCosts {
-        let same = rules.first().map(|r| r.cost).filter(|&c| rules.iter().all(|r| r.cost == c));
+        let fixed = rules.iter().all(Rule::has_fixed_cost);
+        let same = rules.first().map(|r| r.cost).filter(|&c| fixed && rules.iter().all(|r| r.cost == c));
         ActionCosts { first_goal, same, each: if same.is_some() { Vec::new() } else { each } }
     }
 
@@ -655,7 +656,9 @@ impl Relaxation {
                     needs.sort_unstable();
                     needs.dedup();
                     action_index[ri].insert(lkey.as_slice().into(), cost_of.len() as u32);
-                    cost_of.push(rule.cost);
+                    // A cost the relaxed universe cannot evaluate (its values dropped) is
+                    // the rule's lower bound, so hmax stays admissible.
+                    cost_of.push(rule.cost_or_bound(&|t, i| succ.var(ri, images, &u, t, i)));
                     pre.push(needs);
                     add.push(creations[ri][kkey.as_slice()].iter().copied());
                     rule_of.push(ri as u32);

@@ -387,7 +387,11 @@ impl<'p, 'c> Engine<'p, 'c> {
             }
             _ => None,
         };
-        let cost = self.problem.rules[child.rule].cost;
+        let cost = match (&child.state, &self.ground) {
+            (ChildState::Rewritten(rw), _) => rw.cost,
+            (ChildState::Ground(_), Some(g)) => g.task.cost_of(child.images[0] as usize),
+            (ChildState::Ground(_), None) => unreachable!("ground successors come from the ground form"),
+        };
         let g = self.nodes[parent as usize].g + cost;
         let depth = self.nodes[parent as usize].depth + 1;
         let (rule, images) = (child.rule, child.images);
@@ -609,7 +613,7 @@ pub(crate) fn replay_hops(
         let rw =
             rule.rewrite(&full, &m).map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?;
         full = rw.state;
-        cost += rule.cost;
+        cost += rw.cost;
         strip = rule
             .rewrite(&strip, &m)
             .map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?

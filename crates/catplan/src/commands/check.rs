@@ -119,7 +119,10 @@ fn summaries(loaded: &Loaded) -> Vec<(Json, String)> {
                 if !d.rule.updates.is_empty() {
                     t.push_str(&format!("; {} set", d.rule.updates.len()));
                 }
-                t.push_str(&format!("; cost {}", d.rule.cost));
+                match d.cost_span.and_then(|s| loaded.sources.snippet(s)) {
+                    Some(e) => t.push_str(&format!("; cost {e}")),
+                    None => t.push_str(&format!("; cost {}", d.rule.cost)),
+                }
                 (Some(d.schema.clone()), t)
             }
             ItemKind::Problem => {

@@ -98,6 +98,7 @@ fn kind_of(v: &Violation) -> &'static str {
     match v {
         Violation::MergeConflict { .. } => "merge_conflict",
         Violation::Eval { .. } => "eval",
+        Violation::Cost { .. } => "cost",
         Violation::Key { .. } => "key",
         _ => "",
     }
@@ -215,6 +216,7 @@ pub(crate) fn explain(
     for (count, kind, what) in [
         (rej.merge_conflict, "merge_conflict", "merging elements with different values"),
         (rej.eval, "eval", "a computed value that fails"),
+        (rej.cost, "cost", "a cost that fails or is negative"),
         (rej.key, "key", "a key the result would break"),
     ] {
         if count == 0 {

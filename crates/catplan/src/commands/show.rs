@@ -80,7 +80,8 @@ fn rule(loaded: &Loaded, d: &RuleDef) -> (String, serde_json::Value) {
     let r = &d.rule;
     let snippet = |s: catplan_lang::Span| loaded.sources.snippet(s).unwrap_or("").to_string();
     let list = |v: &[String]| if v.is_empty() { "(nothing)".to_string() } else { v.join(", ") };
-    let mut t = format!("rule {} : {} (cost {})\n", d.name, d.schema, r.cost);
+    let cost = d.cost_span.map_or_else(|| r.cost.to_string(), snippet);
+    let mut t = format!("rule {} : {} (cost {cost})\n", d.name, d.schema);
     let _ = writeln!(t, "  keep   {}", list(&d.keep));
     let _ = writeln!(t, "  delete {}", list(&d.delete));
     let _ = writeln!(t, "  add    {}", list(&d.add));
@@ -121,7 +122,8 @@ fn rule(loaded: &Loaded, d: &RuleDef) -> (String, serde_json::Value) {
     }
     let pat = |x: &catplan_core::CSet| format::cset_json(x, &pattern_names(x));
     let j = json!({
-        "kind": "rule", "name": d.name, "schema": d.schema, "cost": r.cost,
+        "kind": "rule", "name": d.name, "schema": d.schema,
+        "cost": d.cost_span.map_or_else(|| json!(r.cost), |s| json!(snippet(s))),
         "keep": d.keep, "delete": d.delete, "add": d.add,
         "I": pat(r.lhs()), "K": pat(r.glue()), "O": pat(r.rhs()),
         "nacs": r.nacs().iter().zip(&d.nac_spans).map(|(n, s)| json!({"line": loaded.sources.line_col(*s).map(|lc| lc.line), "N": pat(&n.n)})).collect::<Vec<_>>(),

@@ -116,6 +116,8 @@ fn retype_rule(rule: &Rule, s: &Arc<Schema>, attrs: bool) -> Result<Rule, String
     let (l, r) = (map(rule.l(), &lhs)?, map(rule.r(), &rhs)?);
     let mut r = Rule::new(&rule.name, lhs, glue, rhs, l, r).map_err(|e| cannot(&e))?;
     r.cost = rule.cost;
+    // Without the attributes the cost expression's variables are unbound: its lower bound.
+    r.cost_expr = rule.cost_expr.clone().filter(|_| attrs);
     r.monic = rule.monic.clone();
     r.shared = rule.shared.clone();
     if attrs {
