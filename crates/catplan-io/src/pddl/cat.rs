@@ -118,6 +118,16 @@ impl Writer<'_> {
             let line = format!("hom {} : {} -> {}", hom.name, schema.ob_name(hom.dom), schema.ob_name(hom.codom));
             self.line(1, &line);
         }
+        for t in schema.attrtypes() {
+            let ty = schema.attrtype(t);
+            self.line(1, &format!("attrtype {} = {}", ty.name, ty.ty));
+        }
+        for a in schema.attrs() {
+            let attr = schema.attr(a);
+            let line =
+                format!("attr {} : {} -> {}", attr.name, schema.ob_name(attr.dom), schema.attrtype(attr.codom).name);
+            self.line(1, &line);
+        }
         for (i, e) in schema.equations().iter().enumerate() {
             let show = |p: &catplan_core::Path| {
                 p.homs.iter().map(|&h| schema.hom(h).name.as_str()).collect::<Vec<_>>().join(".")
@@ -184,7 +194,12 @@ impl Writer<'_> {
             let args: Vec<&Gens> =
                 a.args.iter().map(|&o| objs[o].as_ref().expect("facts' objects have elements")).collect();
             let f = fact_names.fresh("f");
-            let line = self.fact(&f, a.pred, &args, unit.as_deref());
+            let mut line = self.fact(&f, a.pred, &args, unit.as_deref());
+            if let Some(attr) = self.t.layout.value_attr[a.pred] {
+                let v = task.functions.values.get(a).copied().unwrap_or(0.0);
+                let v = if task.functions.integral() { format!("{}", v as i64) } else { format!("{v:?}") };
+                line = with_field(&line, &format!("{} = {v}", schema.attr(attr).name));
+            }
             self.line(1, &line);
         }
         self.line(0, "}");
@@ -451,7 +466,10 @@ impl Writer<'_> {
         self.rule_forbids(&p.cond, &vars, &mut names, unit.as_deref());
         self.matching(r);
         let cost = if p.cost.fract() == 0.0 { format!("{}", p.cost as i64) } else { format!("{}", p.cost) };
-        self.line(1, &format!("cost {cost}"));
+        match action.cost_fn {
+            Some(_) => self.line(1, &format!("cost ?{COST_VAR}")),
+            None => self.line(1, &format!("cost {cost}")),
+        }
         self.line(0, "}");
     }
 
@@ -473,8 +491,13 @@ impl Writer<'_> {
             self.line(2, &format!("{u} : {}", schema.ob_name(uob)));
         }
         let kept: Vec<&NAtom<usize>> = p.cond.pre.iter().filter(|a| !p.del.contains(a)).collect();
-        for l in self.facts(&kept, vars, names, unit) {
-            self.line(2, &l);
+        let cost_fn = self.t.task.actions[p.action].cost_fn;
+        for (a, l) in kept.iter().zip(self.facts(&kept, vars, names, unit)) {
+            match layout.value_attr[a.pred].filter(|_| cost_fn == Some(a.pred)) {
+                // The fact of the function the action costs: its value is the rule's cost.
+                Some(attr) => self.line(2, &with_field(&l, &format!("{} = ?{COST_VAR}", schema.attr(attr).name))),
+                None => self.line(2, &l),
+            }
         }
         self.line(1, "}");
     }
@@ -524,5 +547,16 @@ impl Writer<'_> {
         if inexact {
             self.line(1, "# note: an inequality's table also holds elements that other variables imply; the import lets those coincide with either side, which `nonmonic` cannot say");
         }
+    }
+}
+
+/// The variable that holds the value of the function an action costs.
+const COST_VAR: &str = "cost";
+
+/// A `name : T { ... }` line with one more field.
+fn with_field(line: &str, field: &str) -> String {
+    match line.strip_suffix(" }") {
+        Some(head) => format!("{head}, {field} }}"),
+        None => format!("{line} {{ {field} }}"),
     }
 }

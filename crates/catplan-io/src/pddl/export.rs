@@ -95,6 +95,12 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
                 )));
             }
         }
+        if rule.cost_expr.is_some() {
+            return Err(refuse(format!(
+                "rule `{}` has a cost read from its match (`cost ?d`), which the export cannot write as a PDDL function yet",
+                rule.name
+            )));
+        }
         if rule.cost.fract() != 0.0 {
             return Err(refuse(format!(
                 "rule `{}` costs {}; PDDL action costs are whole numbers",

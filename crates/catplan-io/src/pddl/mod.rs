@@ -29,6 +29,7 @@ mod cat;
 mod condition;
 mod error;
 mod export;
+mod functions;
 mod lower;
 pub(crate) mod names;
 mod normalize;
@@ -40,7 +41,7 @@ pub use export::export;
 
 use catplan_plan::{PlanStep, Problem};
 use lower::GoalProto;
-use normalize::NTask;
+use normalize::{NAtom, NTask};
 use translate::{Layout, RuleInfo};
 
 /// A PDDL task translated to catplan, with what is needed to print plans with PDDL names.
@@ -242,7 +243,7 @@ impl PddlTask {
                 }
                 None => out.push_str(&format!("; not a step of this task: {st}\n")),
             }
-            cost += self.rules.iter().find(|r| r.name == st.rule).map_or(0.0, |r| r.proto.cost);
+            cost += self.step_cost(st);
         }
         if self.task.action_costs {
             out.push_str(&format!("; cost = {cost} (general cost)\n"));
@@ -250,6 +251,26 @@ impl PddlTask {
             out.push_str(&format!("; cost = {} (unit cost)\n", steps.len()));
         }
         out
+    }
+}
+
+impl PddlTask {
+    /// What a step costs: its action's constant cost, or the value of its cost function at
+    /// the step's objects (0 for a step that is not of this task).
+    fn step_cost(&self, st: &PlanStep) -> f64 {
+        let Some(info) = self.rules.iter().find(|r| r.name == st.rule) else { return 0.0 };
+        let Some(f) = self.task.actions[info.proto.action].cost_fn else { return info.proto.cost };
+        let p = &info.proto;
+        let object = |v: usize| match p.cond.vars[v].constant {
+            Some(c) => Some(c),
+            None => {
+                let name = st.bindings.get(&info.gens[v])?;
+                self.task.objects.iter().position(|o| o.name == name)
+            }
+        };
+        let atom = p.cond.pre.iter().find(|a| a.pred == f);
+        let ground = atom.and_then(|a| a.args.iter().map(|&v| object(v)).collect::<Option<Vec<usize>>>());
+        ground.and_then(|args| self.task.functions.values.get(&NAtom { pred: f, args }).copied()).unwrap_or(0.0)
     }
 }
 

@@ -8,6 +8,7 @@
 
 use super::condition::{type_of, Decls, Reader};
 use super::error::{PddlError, PddlErrorKind, PddlFile};
+use super::functions::{self, CostTerm, Functions};
 use catplan_pddl::{Atom, Condition, Domain, Effect, InitElement, Name, NumExpr, Problem, Span};
 use std::collections::HashMap;
 
@@ -108,8 +109,12 @@ pub(crate) struct NAction {
     pub(crate) del: Vec<NAtom<NTerm>>,
     /// Its conditional effects, `(when c e)`.
     pub(crate) when: Vec<NWhen>,
-    /// The constant `(increase (total-cost) N)` of its effect, or 1.
+    /// The constant `(increase (total-cost) N)` of its effect; without one, 1, or 0 under
+    /// `(:metric minimize (total-cost))` where some action has costs; 0 with `cost_fn`.
     pub(crate) cost: f64,
+    /// The static function whose value the action costs, `(increase (total-cost) (f ...))`
+    /// (a predicate of [`NTask::functions`]; its atom is one of the precondition's).
+    pub(crate) cost_fn: Option<usize>,
     pub(crate) span: Span,
 }
 
@@ -144,6 +149,8 @@ pub(crate) struct NTask {
     pub(crate) goal: NCond,
     /// Whether some action has an `(increase (total-cost) N)` effect.
     pub(crate) action_costs: bool,
+    /// The static numeric functions (predicates after the domain's) and their values.
+    pub(crate) functions: Functions,
     /// Per type, its ancestors including itself.
     pub(crate) ancestors: Vec<Vec<bool>>,
 }
@@ -229,6 +236,7 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
         let args = pd.parameters.iter().map(|tn| type_of(&dc, &type_index, &tn.ty)).collect::<Result<_, _>>()?;
         preds.push(NPred { name: pd.name.original().to_string(), args });
     }
+    let is_function = functions::declare(&dc, d, &type_index, &mut preds, &mut pred_index)?;
     let decls = Decls {
         types: &types,
         type_index: &type_index,
@@ -241,21 +249,29 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
     // Actions.
     let mut actions: Vec<NAction> = Vec::new();
     let mut action_costs = false;
+    let mut uncosted = Vec::new();
     for a in &d.actions {
         if actions.iter().any(|b| b.name.to_lowercase() == a.name.as_str()) {
             let msg = format!("action `{}` is declared twice", a.name);
             return Err(dc.err(PddlErrorKind::Duplicate, a.name.span(), msg));
         }
-        let (action, costed) = read_action(&decls, &dc, a, n_constants)?;
+        let (action, costed) = read_action(&decls, &dc, a, n_constants, &is_function)?;
         actions.push(action);
+        uncosted.push(!costed);
         action_costs |= costed;
     }
-    let init = read_init(&decls, &pc, p)?;
+    let mut init = read_init(&decls, &pc, p)?;
+    let values = functions::read_values(&decls, &pc, p, &is_function, &mut init)?;
     if let Some(m) = &p.metric {
         let total_cost =
             matches!(&m.expr, NumExpr::Function(f) if f.name.as_str() == "total-cost" && f.args.is_empty());
         if m.optimization != catplan_pddl::Optimization::Minimize || !total_cost {
             return Err(pc.unsupported(m.span, "metrics other than `(:metric minimize (total-cost))`"));
+        }
+        // Under the metric, an action that does not increase `total-cost` adds nothing to it
+        // (as Fast Downward and VAL count).
+        for (a, _) in actions.iter_mut().zip(&uncosted).filter(|(_, &u)| u && action_costs) {
+            a.cost = 0.0;
         }
     }
     let mut goal = Reader::goal(&decls, &pc);
@@ -273,6 +289,7 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
         init,
         goal,
         action_costs,
+        functions: Functions { is_function, values },
         ancestors,
     })
 }
@@ -323,6 +340,7 @@ fn read_action(
     dc: &Ctx<'_>,
     a: &catplan_pddl::Action,
     n_constants: usize,
+    is_function: &[bool],
 ) -> Result<(NAction, bool), PddlError> {
     let mut params: Vec<NParam> = Vec::new();
     for tn in &a.parameters {
@@ -355,6 +373,12 @@ fn read_action(
             when.push(w);
         }
     }
+    let (costed, cost_fn) = (cost.is_some(), cost_function(decls, dc, &mut reader, cost, is_function)?);
+    let cost = match cost {
+        Some(CostTerm::Number(v)) => Some(v),
+        Some(CostTerm::Function(_)) => Some(0.0),
+        None => None,
+    };
     let action = NAction {
         name: a.name.original().to_string(),
         arity,
@@ -363,9 +387,30 @@ fn read_action(
         del,
         when,
         cost: cost.unwrap_or(1.0),
+        cost_fn,
         span: a.span,
     };
-    Ok((action, cost.is_some()))
+    Ok((action, costed))
+}
+
+/// The static function an action costs, its atom added to the precondition (`None` for a
+/// constant cost).
+fn cost_function(
+    decls: &Decls<'_>,
+    dc: &Ctx<'_>,
+    reader: &mut Reader<'_>,
+    cost: Option<CostTerm<'_>>,
+    is_function: &[bool],
+) -> Result<Option<usize>, PddlError> {
+    let Some(CostTerm::Function(f)) = cost else { return Ok(None) };
+    let known = decls.pred_index.get(f.name.as_str()).is_some_and(|&i| is_function.get(i) == Some(&true));
+    if !known {
+        return Err(dc.unsupported(f.span, "action costs that are not numbers or static functions (numeric fluents)"));
+    }
+    let atom = reader.atom(&functions::atom_of(f), &[])?;
+    let pred = atom.pred;
+    reader.cond.pre.push(atom);
+    Ok(Some(pred))
 }
 
 /// The added and the deleted atoms of flattened effects.
@@ -466,7 +511,7 @@ fn flatten_effect<'a>(
     c: &Ctx<'_>,
     e: &'a Effect,
     out: &mut Vec<(&'a Atom, bool)>,
-    cost: &mut Option<f64>,
+    cost: &mut Option<CostTerm<'a>>,
     mut whens: Option<&mut Whens<'a>>,
 ) -> Result<(), PddlError> {
     match e {
@@ -494,11 +539,12 @@ fn flatten_effect<'a>(
         Effect::Forall { span, .. } => Err(c.unsupported(*span, "universally quantified effects (`forall`)")),
         Effect::Numeric { op, target, value, span } => {
             let total = target.name.as_str() == "total-cost" && target.args.is_empty();
-            let constant = match value {
-                NumExpr::Number(n) if n.value() >= 0.0 => Some(n.value()),
+            let term = match value {
+                NumExpr::Number(n) if n.value() >= 0.0 => Some(CostTerm::Number(n.value())),
+                NumExpr::Function(f) => Some(CostTerm::Function(f)),
                 _ => None,
             };
-            match (op, total, constant) {
+            match (op, total, term) {
                 (catplan_pddl::NumericOp::Increase, true, Some(v)) if cost.is_none() => {
                     *cost = Some(v);
                     Ok(())

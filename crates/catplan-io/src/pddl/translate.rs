@@ -6,7 +6,9 @@ use super::lower::{minimal_types, GoalProto, Nac, Var};
 use super::names::{capitalised, cat_ident, Names};
 use super::normalize::{NAtom, NTask};
 use super::variants::Proto;
-use catplan_core::{CSet, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, UNDEF};
+use catplan_core::{
+    AttrId, CSet, Expr, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, Value, ValueType, UNDEF,
+};
 use catplan_plan::{Forbid, Goal, Pin, Problem};
 use std::sync::Arc;
 
@@ -30,6 +32,8 @@ pub(crate) struct Layout {
     /// The one-element object type that the facts of nullary predicates point at (so that
     /// their uniqueness has a leg to be unique on), if a nullary predicate is used.
     pub(crate) unit: Option<ObId>,
+    /// Per predicate that is a static function, the attribute holding its value.
+    pub(crate) value_attr: Vec<Option<AttrId>>,
 }
 
 impl Layout {
@@ -246,8 +250,9 @@ pub(crate) fn translate(
         }
         b.add_unique(ob, legs[p].clone()).expect("legs of the relation");
     }
+    let value_attr = function_values(task, &pred_order, &pred_ob, &mut b, &mut names);
     let schema = Arc::new(b.build());
-    let layout = Layout { type_ob, isa, kept_order, pred_ob, legs, leg_type, marker, unit };
+    let layout = Layout { type_ob, isa, kept_order, pred_ob, legs, leg_type, marker, unit, value_attr };
 
     // The initial state: every object with an element per kept type it has.
     let mut init = CSet::new(schema.clone());
@@ -270,7 +275,13 @@ pub(crate) fn translate(
             if a.args.is_empty() {
                 init.set_subpart(f, layout.legs[a.pred][0], unit_part);
             }
+            if let Some(attr) = layout.value_attr[a.pred] {
+                init.set_attr(f, attr, cost_value(task, task.functions.values.get(a).copied().unwrap_or(0.0)));
+            }
         }
+    }
+    for t in schema.attrtypes() {
+        init.set_n_vars(t, 0);
     }
 
     // Rules.
@@ -445,9 +456,40 @@ fn pin_all(layout: &Layout, e: &[Part], label: &str) -> Vec<Pin> {
         .collect()
 }
 
+/// The attribute type and per static function its value attribute, added to the schema.
+fn function_values(
+    task: &NTask,
+    pred_order: &[usize],
+    pred_ob: &[Option<ObId>],
+    b: &mut SchemaBuilder,
+    names: &mut Names,
+) -> Vec<Option<AttrId>> {
+    let mut out = vec![None; task.preds.len()];
+    let used: Vec<usize> = pred_order.iter().copied().filter(|&p| task.functions.is(p)).collect();
+    if used.is_empty() {
+        return out;
+    }
+    let ty = if task.functions.integral() { ValueType::Int } else { ValueType::Float };
+    let t = b.add_attrtype(&names.fresh("Cost"), ty).expect("fresh name");
+    for p in used {
+        let name = names.fresh(&format!("{}_value", cat_ident(&task.preds[p].name.to_lowercase())));
+        out[p] = Some(b.add_attr(&name, pred_ob[p].expect("used"), t).expect("fresh name"));
+    }
+    out
+}
+
+/// A function's value as the schema holds it (an integer where all values are).
+fn cost_value(task: &NTask, v: f64) -> Value {
+    if task.functions.integral() {
+        Value::Int(v as i64)
+    } else {
+        Value::Float(v)
+    }
+}
+
 /// Adds a fact `a` over variables whose elements are `elems` (`unit` is the unit element,
-/// for a nullary predicate).
-fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>], unit: Part) {
+/// for a nullary predicate); returns it.
+fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>], unit: Part) -> Part {
     let f = x.add_part(layout.pred_ob[a.pred].expect("used predicate"));
     for (k, &v) in a.args.iter().enumerate() {
         x.set_subpart(f, layout.legs[a.pred][k], elems[v][layout.leg_type[a.pred][k]]);
@@ -455,13 +497,14 @@ fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>]
     if a.args.is_empty() {
         x.set_subpart(f, layout.legs[a.pred][0], unit);
     }
+    f
 }
 
 /// The inclusion of `small` into `big`, where `big` was built by adding parts after `small`'s.
 fn prefix_map(small: &CSet, big: &CSet) -> Morphism {
     let s = small.schema();
     let components = s.obs().map(|o| small.parts(o).collect()).collect();
-    let var_components = s.attrtypes().map(|_| Vec::new()).collect();
+    let var_components = s.attrtypes().map(|t| (0..small.n_vars(t)).map(Value::Var).collect()).collect();
     Morphism::new(small, big, components, var_components).expect("the translation only adds parts after small's")
 }
 
@@ -490,8 +533,13 @@ fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, na
         elems.push(e);
     }
     let kept: Vec<&NAtom<usize>> = p.cond.pre.iter().filter(|a| !p.del.contains(a)).collect();
+    let cost_fn = task.actions[p.action].cost_fn;
+    let mut cost_var = None;
     for a in &kept {
-        add_fact(layout, &mut k, a, &elems, unit);
+        let f = add_fact(layout, &mut k, a, &elems, unit);
+        if let (Some(attr), true) = (layout.value_attr[a.pred], cost_fn == Some(a.pred)) {
+            cost_var = Some((schema.attr_codom(attr), k.attr(f, attr).clone()));
+        }
     }
     let mut lhs = k.clone();
     for a in &p.del {
@@ -505,6 +553,11 @@ fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, na
     let r = prefix_map(&k, &rhs);
     let mut rule = Rule::new(name, lhs.clone(), k, rhs, l, r).expect("the translation builds natural, monic spans");
     rule.cost = p.cost;
+    if let (Some(f), Some((t, Value::Var(v)))) = (cost_fn, cost_var) {
+        // The action costs the value of its function's fact; `cost` is its lower bound.
+        rule.cost_expr = Some(Expr::Var(t, v));
+        rule.cost = task.functions.min_value(f);
+    }
     set_injectivity(task, layout, p, &elems, &lhs, &mut rule);
     for nac in &p.nacs {
         let n = extend(task, layout, &lhs, &elems, nac, unit, None);
