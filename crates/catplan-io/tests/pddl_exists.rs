@@ -263,15 +263,13 @@ fn what_stays_unsupported_is_refused_at_its_place() {
     };
     let p = "(define (problem q) (:domain d) (:objects a) (:init) (:goal (and)))";
     for (pre, what) in [
-        ("(forall (?y) (p ?y))", "universal preconditions (`forall`)"),
-        ("(exists (?y) (or (p ?y) (q ?y)))", "disjunctive preconditions (`or`)"),
+        ("(forall (?y) (p ?y))", "universal conditions (`forall`"),
         ("(not (exists (?y) (and (p ?y) (not (q ?y)))))", "nested negations"),
         ("(not (exists (?y) (and (p ?y) (= ?y ?x))))", "equalities inside a negated `and` or `exists`"),
         (
             "(not (and (p ?x) (not (= ?x ?x))))",
             "inequalities inside a negated `and` or `exists` that name none of its variables",
         ),
-        ("(not (or (p ?x) (q ?x)))", "negated compound preconditions"),
     ] {
         let text = d(pre);
         let e = load(&text, p).expect_err(pre);
@@ -280,7 +278,8 @@ fn what_stays_unsupported_is_refused_at_its_place() {
     }
     let goal = |g: &str| format!("(define (problem q) (:domain d) (:objects a b)\n  (:init) (:goal {g}))");
     for (g, what) in [
-        ("(forall (?y) (p ?y))", "universal goals (`forall`)"),
+        ("(forall (?y) (p ?y))", "universal conditions (`forall`"),
+        ("(or (p a) (q a))", "disjunctive goals"),
         ("(exists (?y - (either t u)) (p ?y))", "`either` types of goal variables"),
         ("(not (exists (?y) (and (p ?y) (not (q ?y)))))", "nested negations"),
     ] {

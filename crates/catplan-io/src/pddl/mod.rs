@@ -1,6 +1,6 @@
 //! PDDL in and out: a STRIPS domain and problem (with typing, `either`, negative
-//! preconditions, equality, constants, `exists` in preconditions and goals, and constant
-//! action costs) become a catplan
+//! preconditions, equality, constants, `exists` in preconditions and goals, `or`, `imply` and
+//! `forall` in preconditions, and action costs from numbers and static functions) become a catplan
 //! [`Problem`]: types are object types with is-a morphisms to their parents, each predicate a
 //! relation object declared unique (its facts are its elements), each action one or more DPO
 //! rules, the goal a pattern pinned to the goal's objects. Plans come back as IPC plan files
@@ -27,6 +27,7 @@
 
 mod cat;
 mod condition;
+mod disjunction;
 mod error;
 mod export;
 mod functions;
@@ -64,8 +65,8 @@ pub struct PddlTask {
 ///
 /// # Errors
 /// A [`PddlError`] at its place in one of the two texts: syntax errors, constructs outside the
-/// supported fragment (`forall`, nested conditional effects, disjunctions, numeric fluents, derived
-/// predicates, durative actions, ...), undeclared names and ill-typed arguments.
+/// supported fragment (`forall` effects, nested conditional effects, disjunctive goals, numeric
+/// fluents, derived predicates, durative actions, ...), undeclared names and ill-typed arguments.
 pub fn load(domain_src: &str, problem_src: &str) -> Result<PddlTask, PddlError> {
     load_with(domain_src, problem_src, &LoadOptions::default())
 }

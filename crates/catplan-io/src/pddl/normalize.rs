@@ -3,10 +3,12 @@
 //! conditions, equalities, `exists` variables) and effects (with conditional effects over
 //! literals), the initial state as ground atoms and the goal as a condition. Every construct
 //! outside the supported fragment (STRIPS, typing with `either`, negative preconditions,
-//! equality, constants, existential preconditions and goals, conditional effects, constant
-//! action costs) is refused here with its place.
+//! equality, constants, existential preconditions and goals, `or`, `imply` and `forall` in
+//! preconditions (`disjunction.rs`), conditional effects, action costs from numbers and static
+//! functions (`functions.rs`)) is refused here with its place.
 
 use super::condition::{type_of, Decls, Reader};
+use super::disjunction;
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::functions::{self, CostTerm, Functions};
 use catplan_pddl::{Atom, Condition, Domain, Effect, InitElement, Name, NumExpr, Problem, Span};
@@ -190,7 +192,7 @@ impl Ctx<'_> {
             PddlErrorKind::Unsupported,
             span,
             format!(
-                "{what} are not supported (catplan imports STRIPS with typing, negative preconditions, equality, constants, existential preconditions and goals, conditional effects, and constant action costs)"
+                "{what} are not supported (catplan imports STRIPS with typing, negative preconditions, equality, constants, existential, disjunctive and universal preconditions and goals, conditional effects, and action costs from numbers and static functions)"
             ),
         )
     }
@@ -255,9 +257,9 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
             let msg = format!("action `{}` is declared twice", a.name);
             return Err(dc.err(PddlErrorKind::Duplicate, a.name.span(), msg));
         }
-        let (action, costed) = read_action(&decls, &dc, a, n_constants, &is_function)?;
-        actions.push(action);
-        uncosted.push(!costed);
+        let (copies, costed) = read_action(&decls, &dc, a, n_constants, &is_function)?;
+        uncosted.extend(copies.iter().map(|_| !costed));
+        actions.extend(copies);
         action_costs |= costed;
     }
     let mut init = read_init(&decls, &pc, p)?;
@@ -276,7 +278,11 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
     }
     let mut goal = Reader::goal(&decls, &pc);
     if let Some(g) = &p.goal {
-        goal.read(g)?;
+        // Universal goals are negative conditions; a goal is one pattern, so one disjunct.
+        match disjunction::disjuncts(&pc, g, "the goal")?.as_slice() {
+            [one] => goal.read(one)?,
+            _ => return Err(pc.unsupported(g.span(), "disjunctive goals (`or`, or an `imply` that is one)")),
+        }
     }
     let goal = goal.cond;
     Ok(NTask {
@@ -341,7 +347,7 @@ fn read_action(
     a: &catplan_pddl::Action,
     n_constants: usize,
     is_function: &[bool],
-) -> Result<(NAction, bool), PddlError> {
+) -> Result<(Vec<NAction>, bool), PddlError> {
     let mut params: Vec<NParam> = Vec::new();
     for tn in &a.parameters {
         if params.iter().any(|p| p.name.to_lowercase() == tn.name.as_str()) {
@@ -352,10 +358,16 @@ fn read_action(
         params.push(NParam { name: tn.name.original().to_string(), types, span: tn.name.span() });
     }
     let arity = params.len();
-    let mut reader = Reader::action(decls, dc, a.name.original(), n_constants, params);
-    if let Some(c) = &a.precondition {
-        reader.read(c)?;
+    // One condition per disjunct of the precondition (one rule each).
+    let mut conds = Vec::new();
+    let what = format!("the precondition of `{}`", a.name);
+    let disjuncts = a.precondition.as_ref().map(|c| disjunction::disjuncts(dc, c, &what)).transpose()?;
+    for d in disjuncts.unwrap_or_else(|| vec![Condition::And { parts: Vec::new(), span: a.span }]) {
+        let mut r = Reader::action(decls, dc, a.name.original(), n_constants, params.clone());
+        r.read(&d)?;
+        conds.push(r.cond);
     }
+    let reader = Reader::action(decls, dc, a.name.original(), n_constants, params);
     let (mut add, mut del, mut cost, mut when) = (Vec::new(), Vec::new(), None, Vec::new());
     if let Some(e) = &a.effect {
         let (mut effs, mut whens) = (Vec::new(), Vec::new());
@@ -373,44 +385,48 @@ fn read_action(
             when.push(w);
         }
     }
-    let (costed, cost_fn) = (cost.is_some(), cost_function(decls, dc, &mut reader, cost, is_function)?);
+    let (costed, cost_atom) = (cost.is_some(), cost_function(decls, dc, &reader, cost, is_function)?);
+    let cost_fn = cost_atom.as_ref().map(|c| c.pred);
     let cost = match cost {
         Some(CostTerm::Number(v)) => Some(v),
         Some(CostTerm::Function(_)) => Some(0.0),
         None => None,
     };
-    let action = NAction {
-        name: a.name.original().to_string(),
-        arity,
-        cond: reader.cond,
-        add,
-        del,
-        when,
-        cost: cost.unwrap_or(1.0),
-        cost_fn,
-        span: a.span,
-    };
-    Ok((action, costed))
+    let actions = conds
+        .into_iter()
+        .map(|mut cond| {
+            cond.pre.extend(cost_atom.clone());
+            NAction {
+                name: a.name.original().to_string(),
+                arity,
+                cond,
+                add: add.clone(),
+                del: del.clone(),
+                when: when.clone(),
+                cost: cost.unwrap_or(1.0),
+                cost_fn,
+                span: a.span,
+            }
+        })
+        .collect();
+    Ok((actions, costed))
 }
 
-/// The static function an action costs, its atom added to the precondition (`None` for a
+/// The atom of the static function an action costs, for its precondition (`None` for a
 /// constant cost).
 fn cost_function(
     decls: &Decls<'_>,
     dc: &Ctx<'_>,
-    reader: &mut Reader<'_>,
+    reader: &Reader<'_>,
     cost: Option<CostTerm<'_>>,
     is_function: &[bool],
-) -> Result<Option<usize>, PddlError> {
+) -> Result<Option<NAtom<NTerm>>, PddlError> {
     let Some(CostTerm::Function(f)) = cost else { return Ok(None) };
     let known = decls.pred_index.get(f.name.as_str()).is_some_and(|&i| is_function.get(i) == Some(&true));
     if !known {
         return Err(dc.unsupported(f.span, "action costs that are not numbers or static functions (numeric fluents)"));
     }
-    let atom = reader.atom(&functions::atom_of(f), &[])?;
-    let pred = atom.pred;
-    reader.cond.pre.push(atom);
-    Ok(Some(pred))
+    reader.atom(&functions::atom_of(f), &[]).map(Some)
 }
 
 /// The added and the deleted atoms of flattened effects.
