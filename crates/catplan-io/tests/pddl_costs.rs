@@ -221,8 +221,45 @@ fn the_cat_file_of_a_costed_task_plans_the_same_optimal_cost() {
 }
 
 #[test]
-fn the_export_refuses_a_cost_read_from_the_match() {
+fn the_export_writes_a_cost_read_from_the_match_as_a_function() {
+    let (val, fd) = (validate_tool(), fast_downward_tool());
     let task = load(ROADS, &roads_problem("chain", CHAIN, "(at t1 e)")).unwrap();
-    let err = catplan_io::pddl::export(&task.problem, "d", "p").unwrap_err();
-    assert!(err.to_string().contains("rule `drive` has a cost read from its match"), "{err}");
+    let (d, p) = catplan_io::pddl::export(&task.problem, "roads2", "chain2").unwrap();
+    assert!(d.contains("(increase (total-cost) (road_length_value-cost ?"), "{d}");
+    assert!(p.contains("(= (road_length_value-cost "), "{p}");
+    // The export imports back and plans the same optimal cost, which VAL and Fast Downward
+    // confirm on the exported files.
+    let back = load(&d, &p).unwrap_or_else(|e| panic!("{}\n{d}\n{p}", e.render("domain.pddl", &d)));
+    let (dp, pp) = files(&d, &p);
+    let r = run(&back, Algorithm::Astar, HeuristicKind::HMax, true, 60);
+    assert_eq!(r.cost, Some(5.0));
+    check_plan(&back, &r, (&dp, &pp), val.as_deref(), "exported chain");
+    if let Some(fd) = &fd {
+        assert_eq!(fd_optimal_cost(fd, &dp, &pp), 5, "Fast Downward on the export");
+    }
+}
+
+#[test]
+fn the_export_refuses_a_cost_it_cannot_write() {
+    let src = "schema S {
+  ob X
+  attrtype N = Int
+  attr n : X -> N
+}
+instance i : S { x : X { n = 2 } }
+rule r : S {
+  keep { x : X { n = ?n } }
+  cost ?n * 2
+}
+problem q : S { init i  rules r  goal { y : X } }
+";
+    let loaded = catplan_lang::load_source("s.cat", src);
+    assert!(
+        !catplan_lang::has_errors(&loaded.diagnostics),
+        "{}",
+        catplan_lang::render_all(&loaded.sources, &loaded.diagnostics)
+    );
+    let problem = catplan_lang::to_plan_problem(&loaded.module, &loaded.module.problems[0]).unwrap();
+    let err = catplan_io::pddl::export(&problem, "d", "p").unwrap_err();
+    assert!(err.to_string().contains("rule `r` has a cost computed from its match"), "{err}");
 }

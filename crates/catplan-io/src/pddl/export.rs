@@ -15,7 +15,7 @@
 
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::names::{pddl_ident, Names};
-use catplan_core::{AttrId, CSet, HomId, Morphism, ObId, ObSet, Part, Schema, Value};
+use catplan_core::{AttrId, CSet, Expr, HomId, Morphism, ObId, ObSet, Part, Schema, Value};
 use catplan_plan::Problem;
 use std::collections::{BTreeMap, HashMap};
 use std::fmt::Write;
@@ -72,7 +72,9 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
     // Actions.
     let mut actions = String::new();
     let mut action_names = Names::case_insensitive();
-    let any_cost = problem.rules.iter().any(|x| x.cost != 1.0);
+    let any_cost = problem.rules.iter().any(|x| x.cost != 1.0 || x.cost_expr.is_some());
+    // Attributes that rule costs read become static PDDL functions.
+    let mut cost_fns = CostFunctions::new(&s);
     for rule in &problem.rules {
         if !rule.guards.is_empty() || !rule.updates.is_empty() {
             return Err(refuse(format!(
@@ -94,12 +96,6 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
                     s.ob_name(o)
                 )));
             }
-        }
-        if rule.cost_expr.is_some() {
-            return Err(refuse(format!(
-                "rule `{}` has a cost read from its match (`cost ?d`), which the export cannot write as a PDDL function yet",
-                rule.name
-            )));
         }
         if rule.cost.fract() != 0.0 {
             return Err(refuse(format!(
@@ -162,8 +158,14 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
                 eff.push(atom(&r.pred_of_ob[o.idx()], &args));
             }
         }
-        if any_cost {
-            eff.push(format!("(increase (total-cost) {})", rule.cost as i64));
+        match &rule.cost_expr {
+            Some(e) => {
+                let (o, x, a) = cost_source(problem, rule, e)?;
+                let f = cost_fns.name(&r, a);
+                eff.push(format!("(increase (total-cost) ({f} {}))", pat.var(pat.class_of(o, x))));
+            }
+            None if any_cost => eff.push(format!("(increase (total-cost) {})", rule.cost as i64)),
+            None => {}
         }
         let _ = writeln!(actions, "  (:action {name}");
         let plist: Vec<String> = params.iter().map(|(v, t)| format!("{v} - {t}")).collect();
@@ -275,7 +277,7 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
     }
     let _ = writeln!(dom, "  (:predicates {})", preds.join(" "));
     if any_cost {
-        let _ = writeln!(dom, "  (:functions (total-cost) - number)");
+        let _ = writeln!(dom, "  (:functions (total-cost) - number{})", cost_fns.declarations(&s, &r));
     }
     dom.push_str(&actions);
     dom.push_str(")\n");
@@ -313,6 +315,7 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
     }
     facts.sort();
     facts.dedup();
+    facts.extend(cost_fns.values(&s, init, &|o, x| obj_name[classes.class_of(o, x)].clone())?);
     let mut objects: Vec<String> = classes
         .bottom
         .iter()
@@ -335,6 +338,97 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
     }
     prob.push_str(")\n");
     Ok((dom, prob))
+}
+
+/// The attributes whose values rule costs are (`cost ?d`), as PDDL functions of their objects.
+struct CostFunctions {
+    /// Per attribute: its function's name, once a cost reads it.
+    names: Vec<Option<String>>,
+    used: Names,
+}
+
+impl CostFunctions {
+    fn new(s: &Schema) -> CostFunctions {
+        CostFunctions { names: vec![None; s.attrs().len()], used: Names::case_insensitive() }
+    }
+
+    /// The function of attribute `a`.
+    fn name(&mut self, r: &Reading, a: AttrId) -> String {
+        let used = &mut self.used;
+        self.names[a.idx()]
+            .get_or_insert_with(|| used.fresh(&pddl_ident(&format!("{}-cost", r.pred_of_attr[a.idx()]))))
+            .clone()
+    }
+
+    /// ` (f ?x - type) ...` for the `(:functions ...)` list.
+    fn declarations(&self, s: &Schema, r: &Reading) -> String {
+        let decl = |(a, n): (usize, &Option<String>)| {
+            let n = n.as_ref()?;
+            let dom = s.attr(s.attrs().nth(a).expect("an attribute")).dom;
+            Some(format!(" ({n} ?x - {}) - number", r.type_name[dom.idx()]))
+        };
+        self.names.iter().enumerate().filter_map(decl).collect()
+    }
+
+    /// `(= (f obj) v)` for every element of the initial state, by object name.
+    fn values(&self, s: &Schema, init: &CSet, obj: &dyn Fn(ObId, Part) -> String) -> Result<Vec<String>, PddlError> {
+        let mut out = Vec::new();
+        for (a, n) in s.attrs().zip(&self.names).filter_map(|(a, n)| Some((a, n.as_ref()?))) {
+            let o = s.attr(a).dom;
+            for x in init.parts(o) {
+                let v = match init.attr(x, a) {
+                    Value::Int(i) if *i >= 0 => *i as f64,
+                    Value::Float(f) if f.fract() == 0.0 && *f >= 0.0 => *f,
+                    v => {
+                        return Err(refuse(format!(
+                            "`{}` of {} is {v}, which a rule's cost reads: PDDL action costs are whole numbers, zero or more",
+                            s.attr(a).name,
+                            obj(o, x)
+                        )))
+                    }
+                };
+                out.push(format!("(= ({n} {}) {})", obj(o, x), v as i64));
+            }
+        }
+        Ok(out)
+    }
+}
+
+/// The part of `L` and the attribute whose value a rule's cost is: only `cost ?d` has a
+/// classical reading, and only where no rule changes that attribute.
+fn cost_source(problem: &Problem, rule: &catplan_core::Rule, e: &Expr) -> Result<(ObId, Part, AttrId), PddlError> {
+    let not_one = || {
+        refuse(format!(
+            "rule `{}` has a cost computed from its match; PDDL can say only a cost that is one attribute value (`cost ?d`) of an object",
+            rule.name
+        ))
+    };
+    let Expr::Var(t, i) = e else { return Err(not_one()) };
+    let s = rule.lhs().schema();
+    let (o, x, a) = s
+        .attrs()
+        .filter(|&a| s.attr_codom(a) == *t)
+        .find_map(|a| {
+            let o = s.attr(a).dom;
+            rule.lhs().parts(o).find(|&x| *rule.lhs().attr(x, a) == Value::Var(*i)).map(|x| (o, x, a))
+        })
+        .ok_or_else(not_one)?;
+    let changes = |r: &catplan_core::Rule| {
+        r.updates.iter().any(|u| u.attr == a)
+            || r.glue().parts(o).any(|k| {
+                let (lv, rv) = (r.lhs().attr(r.l().at(o, k), a), r.rhs().attr(r.r().at(o, k), a));
+                !rv.is_var() && lv != rv
+            })
+    };
+    if let Some(r) = problem.rules.iter().find(|r| changes(r)) {
+        return Err(refuse(format!(
+            "rule `{}` costs `{}`, which rule `{}` changes: PDDL action costs read static functions",
+            rule.name,
+            s.attr(a).name,
+            r.name
+        )));
+    }
+    Ok((o, x, a))
 }
 
 fn atom(pred: &str, args: &[String]) -> String {
