@@ -263,3 +263,14 @@ problem q : S { init i  rules r  goal { y : X } }
     let err = catplan_io::pddl::export(&problem, "d", "p").unwrap_err();
     assert!(err.to_string().contains("rule `r` has a cost computed from its match"), "{err}");
 }
+
+#[test]
+fn an_ipc_woodworking_plan_is_val_valid_with_the_cost_catplan_reports() {
+    let val = validate_tool();
+    let dir = ipc_dir().join("woodworking-sat11-strips");
+    let (dp, pp) = (dir.join("domain.pddl"), dir.join("p10.pddl"));
+    let task = load(&std::fs::read_to_string(&dp).unwrap(), &std::fs::read_to_string(&pp).unwrap()).unwrap();
+    let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, 120);
+    assert_eq!(r.status, Status::Solved);
+    check_plan(&task, &r, (&dp, &pp), val.as_deref(), "woodworking p10");
+}
