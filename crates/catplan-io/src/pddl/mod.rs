@@ -1,6 +1,6 @@
 //! PDDL in and out: a STRIPS domain and problem (with typing, `either`, negative
-//! preconditions, equality, constants, `exists` in preconditions and goals, and constant
-//! action costs) become a catplan
+//! preconditions, equality, constants, `exists` in preconditions and goals, `or`, `imply` and
+//! `forall` in preconditions, and action costs from numbers and static functions) become a catplan
 //! [`Problem`]: types are object types with is-a morphisms to their parents, each predicate a
 //! relation object declared unique (its facts are its elements), each action one or more DPO
 //! rules, the goal a pattern pinned to the goal's objects. Plans come back as IPC plan files
@@ -27,8 +27,10 @@
 
 mod cat;
 mod condition;
+mod disjunction;
 mod error;
 mod export;
+mod functions;
 mod lower;
 pub(crate) mod names;
 mod normalize;
@@ -40,7 +42,7 @@ pub use export::export;
 
 use catplan_plan::{PlanStep, Problem};
 use lower::GoalProto;
-use normalize::NTask;
+use normalize::{NAtom, NTask};
 use translate::{Layout, RuleInfo};
 
 /// A PDDL task translated to catplan, with what is needed to print plans with PDDL names.
@@ -63,8 +65,8 @@ pub struct PddlTask {
 ///
 /// # Errors
 /// A [`PddlError`] at its place in one of the two texts: syntax errors, constructs outside the
-/// supported fragment (`forall`, nested conditional effects, disjunctions, numeric fluents, derived
-/// predicates, durative actions, ...), undeclared names and ill-typed arguments.
+/// supported fragment (`forall` effects, nested conditional effects, disjunctive goals, numeric
+/// fluents, derived predicates, durative actions, ...), undeclared names and ill-typed arguments.
 pub fn load(domain_src: &str, problem_src: &str) -> Result<PddlTask, PddlError> {
     load_with(domain_src, problem_src, &LoadOptions::default())
 }
@@ -242,7 +244,7 @@ impl PddlTask {
                 }
                 None => out.push_str(&format!("; not a step of this task: {st}\n")),
             }
-            cost += self.rules.iter().find(|r| r.name == st.rule).map_or(0.0, |r| r.proto.cost);
+            cost += self.step_cost(st);
         }
         if self.task.action_costs {
             out.push_str(&format!("; cost = {cost} (general cost)\n"));
@@ -250,6 +252,26 @@ impl PddlTask {
             out.push_str(&format!("; cost = {} (unit cost)\n", steps.len()));
         }
         out
+    }
+}
+
+impl PddlTask {
+    /// What a step costs: its action's constant cost, or the value of its cost function at
+    /// the step's objects (0 for a step that is not of this task).
+    fn step_cost(&self, st: &PlanStep) -> f64 {
+        let Some(info) = self.rules.iter().find(|r| r.name == st.rule) else { return 0.0 };
+        let Some(f) = self.task.actions[info.proto.action].cost_fn else { return info.proto.cost };
+        let p = &info.proto;
+        let object = |v: usize| match p.cond.vars[v].constant {
+            Some(c) => Some(c),
+            None => {
+                let name = st.bindings.get(&info.gens[v])?;
+                self.task.objects.iter().position(|o| o.name == name)
+            }
+        };
+        let atom = p.cond.pre.iter().find(|a| a.pred == f);
+        let ground = atom.and_then(|a| a.args.iter().map(|&v| object(v)).collect::<Option<Vec<usize>>>());
+        ground.and_then(|args| self.task.functions.values.get(&NAtom { pred: f, args }).copied()).unwrap_or(0.0)
     }
 }
 

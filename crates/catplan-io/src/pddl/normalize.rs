@@ -3,11 +3,14 @@
 //! conditions, equalities, `exists` variables) and effects (with conditional effects over
 //! literals), the initial state as ground atoms and the goal as a condition. Every construct
 //! outside the supported fragment (STRIPS, typing with `either`, negative preconditions,
-//! equality, constants, existential preconditions and goals, conditional effects, constant
-//! action costs) is refused here with its place.
+//! equality, constants, existential preconditions and goals, `or`, `imply` and `forall` in
+//! preconditions (`disjunction.rs`), conditional effects, action costs from numbers and static
+//! functions (`functions.rs`)) is refused here with its place.
 
 use super::condition::{type_of, Decls, Reader};
+use super::disjunction;
 use super::error::{PddlError, PddlErrorKind, PddlFile};
+use super::functions::{self, CostTerm, Functions};
 use catplan_pddl::{Atom, Condition, Domain, Effect, InitElement, Name, NumExpr, Problem, Span};
 use std::collections::HashMap;
 
@@ -108,8 +111,12 @@ pub(crate) struct NAction {
     pub(crate) del: Vec<NAtom<NTerm>>,
     /// Its conditional effects, `(when c e)`.
     pub(crate) when: Vec<NWhen>,
-    /// The constant `(increase (total-cost) N)` of its effect, or 1.
+    /// The constant `(increase (total-cost) N)` of its effect; without one, 1, or 0 under
+    /// `(:metric minimize (total-cost))` where some action has costs; 0 with `cost_fn`.
     pub(crate) cost: f64,
+    /// The static function whose value the action costs, `(increase (total-cost) (f ...))`
+    /// (a predicate of [`NTask::functions`]; its atom is one of the precondition's).
+    pub(crate) cost_fn: Option<usize>,
     pub(crate) span: Span,
 }
 
@@ -144,6 +151,8 @@ pub(crate) struct NTask {
     pub(crate) goal: NCond,
     /// Whether some action has an `(increase (total-cost) N)` effect.
     pub(crate) action_costs: bool,
+    /// The static numeric functions (predicates after the domain's) and their values.
+    pub(crate) functions: Functions,
     /// Per type, its ancestors including itself.
     pub(crate) ancestors: Vec<Vec<bool>>,
 }
@@ -183,7 +192,7 @@ impl Ctx<'_> {
             PddlErrorKind::Unsupported,
             span,
             format!(
-                "{what} are not supported (catplan imports STRIPS with typing, negative preconditions, equality, constants, existential preconditions and goals, conditional effects, and constant action costs)"
+                "{what} are not supported (catplan imports STRIPS with typing, negative preconditions, equality, constants, existential, disjunctive and universal preconditions and goals, conditional effects, and action costs from numbers and static functions)"
             ),
         )
     }
@@ -229,6 +238,7 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
         let args = pd.parameters.iter().map(|tn| type_of(&dc, &type_index, &tn.ty)).collect::<Result<_, _>>()?;
         preds.push(NPred { name: pd.name.original().to_string(), args });
     }
+    let is_function = functions::declare(&dc, d, &type_index, &mut preds, &mut pred_index)?;
     let decls = Decls {
         types: &types,
         type_index: &type_index,
@@ -241,26 +251,38 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
     // Actions.
     let mut actions: Vec<NAction> = Vec::new();
     let mut action_costs = false;
+    let mut uncosted = Vec::new();
     for a in &d.actions {
         if actions.iter().any(|b| b.name.to_lowercase() == a.name.as_str()) {
             let msg = format!("action `{}` is declared twice", a.name);
             return Err(dc.err(PddlErrorKind::Duplicate, a.name.span(), msg));
         }
-        let (action, costed) = read_action(&decls, &dc, a, n_constants)?;
-        actions.push(action);
+        let (copies, costed) = read_action(&decls, &dc, a, n_constants, &is_function)?;
+        uncosted.extend(copies.iter().map(|_| !costed));
+        actions.extend(copies);
         action_costs |= costed;
     }
-    let init = read_init(&decls, &pc, p)?;
+    let mut init = read_init(&decls, &pc, p)?;
+    let values = functions::read_values(&decls, &pc, p, &is_function, &mut init)?;
     if let Some(m) = &p.metric {
         let total_cost =
             matches!(&m.expr, NumExpr::Function(f) if f.name.as_str() == "total-cost" && f.args.is_empty());
         if m.optimization != catplan_pddl::Optimization::Minimize || !total_cost {
             return Err(pc.unsupported(m.span, "metrics other than `(:metric minimize (total-cost))`"));
         }
+        // Under the metric, an action that does not increase `total-cost` adds nothing to it
+        // (as Fast Downward and VAL count).
+        for (a, _) in actions.iter_mut().zip(&uncosted).filter(|(_, &u)| u && action_costs) {
+            a.cost = 0.0;
+        }
     }
     let mut goal = Reader::goal(&decls, &pc);
     if let Some(g) = &p.goal {
-        goal.read(g)?;
+        // Universal goals are negative conditions; a goal is one pattern, so one disjunct.
+        match disjunction::disjuncts(&pc, g, "the goal")?.as_slice() {
+            [one] => goal.read(one)?,
+            _ => return Err(pc.unsupported(g.span(), "disjunctive goals (`or`, or an `imply` that is one)")),
+        }
     }
     let goal = goal.cond;
     Ok(NTask {
@@ -273,6 +295,7 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
         init,
         goal,
         action_costs,
+        functions: Functions { is_function, values },
         ancestors,
     })
 }
@@ -323,7 +346,8 @@ fn read_action(
     dc: &Ctx<'_>,
     a: &catplan_pddl::Action,
     n_constants: usize,
-) -> Result<(NAction, bool), PddlError> {
+    is_function: &[bool],
+) -> Result<(Vec<NAction>, bool), PddlError> {
     let mut params: Vec<NParam> = Vec::new();
     for tn in &a.parameters {
         if params.iter().any(|p| p.name.to_lowercase() == tn.name.as_str()) {
@@ -334,10 +358,16 @@ fn read_action(
         params.push(NParam { name: tn.name.original().to_string(), types, span: tn.name.span() });
     }
     let arity = params.len();
-    let mut reader = Reader::action(decls, dc, a.name.original(), n_constants, params);
-    if let Some(c) = &a.precondition {
-        reader.read(c)?;
+    // One condition per disjunct of the precondition (one rule each).
+    let mut conds = Vec::new();
+    let what = format!("the precondition of `{}`", a.name);
+    let disjuncts = a.precondition.as_ref().map(|c| disjunction::disjuncts(dc, c, &what)).transpose()?;
+    for d in disjuncts.unwrap_or_else(|| vec![Condition::And { parts: Vec::new(), span: a.span }]) {
+        let mut r = Reader::action(decls, dc, a.name.original(), n_constants, params.clone());
+        r.read(&d)?;
+        conds.push(r.cond);
     }
+    let reader = Reader::action(decls, dc, a.name.original(), n_constants, params);
     let (mut add, mut del, mut cost, mut when) = (Vec::new(), Vec::new(), None, Vec::new());
     if let Some(e) = &a.effect {
         let (mut effs, mut whens) = (Vec::new(), Vec::new());
@@ -355,17 +385,48 @@ fn read_action(
             when.push(w);
         }
     }
-    let action = NAction {
-        name: a.name.original().to_string(),
-        arity,
-        cond: reader.cond,
-        add,
-        del,
-        when,
-        cost: cost.unwrap_or(1.0),
-        span: a.span,
+    let (costed, cost_atom) = (cost.is_some(), cost_function(decls, dc, &reader, cost, is_function)?);
+    let cost_fn = cost_atom.as_ref().map(|c| c.pred);
+    let cost = match cost {
+        Some(CostTerm::Number(v)) => Some(v),
+        Some(CostTerm::Function(_)) => Some(0.0),
+        None => None,
     };
-    Ok((action, cost.is_some()))
+    let actions = conds
+        .into_iter()
+        .map(|mut cond| {
+            cond.pre.extend(cost_atom.clone());
+            NAction {
+                name: a.name.original().to_string(),
+                arity,
+                cond,
+                add: add.clone(),
+                del: del.clone(),
+                when: when.clone(),
+                cost: cost.unwrap_or(1.0),
+                cost_fn,
+                span: a.span,
+            }
+        })
+        .collect();
+    Ok((actions, costed))
+}
+
+/// The atom of the static function an action costs, for its precondition (`None` for a
+/// constant cost).
+fn cost_function(
+    decls: &Decls<'_>,
+    dc: &Ctx<'_>,
+    reader: &Reader<'_>,
+    cost: Option<CostTerm<'_>>,
+    is_function: &[bool],
+) -> Result<Option<NAtom<NTerm>>, PddlError> {
+    let Some(CostTerm::Function(f)) = cost else { return Ok(None) };
+    let known = decls.pred_index.get(f.name.as_str()).is_some_and(|&i| is_function.get(i) == Some(&true));
+    if !known {
+        return Err(dc.unsupported(f.span, "action costs that are not numbers or static functions (numeric fluents)"));
+    }
+    reader.atom(&functions::atom_of(f), &[]).map(Some)
 }
 
 /// The added and the deleted atoms of flattened effects.
@@ -466,7 +527,7 @@ fn flatten_effect<'a>(
     c: &Ctx<'_>,
     e: &'a Effect,
     out: &mut Vec<(&'a Atom, bool)>,
-    cost: &mut Option<f64>,
+    cost: &mut Option<CostTerm<'a>>,
     mut whens: Option<&mut Whens<'a>>,
 ) -> Result<(), PddlError> {
     match e {
@@ -494,11 +555,12 @@ fn flatten_effect<'a>(
         Effect::Forall { span, .. } => Err(c.unsupported(*span, "universally quantified effects (`forall`)")),
         Effect::Numeric { op, target, value, span } => {
             let total = target.name.as_str() == "total-cost" && target.args.is_empty();
-            let constant = match value {
-                NumExpr::Number(n) if n.value() >= 0.0 => Some(n.value()),
+            let term = match value {
+                NumExpr::Number(n) if n.value() >= 0.0 => Some(CostTerm::Number(n.value())),
+                NumExpr::Function(f) => Some(CostTerm::Function(f)),
                 _ => None,
             };
-            match (op, total, constant) {
+            match (op, total, term) {
                 (catplan_pddl::NumericOp::Increase, true, Some(v)) if cost.is_none() => {
                     *cost = Some(v);
                     Ok(())

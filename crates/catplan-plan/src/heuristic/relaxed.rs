@@ -264,11 +264,7 @@ impl ActionCosts {
     /// The costs of ground actions costing `each` (the goal actions last, from `first_goal`).
     fn new(each: Vec<f64>, first_goal: usize) -> ActionCosts {
         let rules = &each[..first_goal];
-        let same = rules
-            .first()
-            .copied()
-            .filter(|&c| rules.iter().all(|&r| r == c))
-            .or(Some(1.0).filter(|_| rules.is_empty()));
+        let same = rules.first().copied().filter(|&c| rules.iter().all(|&r| r == c));
         ActionCosts { first_goal, same, each: if same.is_some() { Vec::new() } else { each } }
     }
 
@@ -485,7 +481,8 @@ fn splits_of(
     for (ri, rule) in problem.rules.iter().enumerate() {
         let rp = &mut parts[ri];
         let bindings = &relevance[ri];
-        if probes[ri].is_none() || !rp.forbidden.is_empty() || bindings.is_empty() {
+        // (A cost read from the match needs the whole match: such rules are not split.)
+        if probes[ri].is_none() || !rp.forbidden.is_empty() || bindings.is_empty() || !rule.has_fixed_cost() {
             out.push(None);
             continue;
         }
@@ -783,7 +780,9 @@ impl Relaxation {
                     needs.sort_unstable();
                     needs.dedup();
                     action_index[ri].insert(lkey.as_slice().into(), cost_of.len() as u32);
-                    cost_of.push(rule.cost);
+                    // A cost the relaxed universe cannot evaluate (its values dropped) is
+                    // the rule's lower bound, so hmax stays admissible.
+                    cost_of.push(rule.cost_or_bound(&|t, i| succ.var(ri, images, &u, t, i)));
                     pre.push(needs);
                     add.push(creations[ri][kkey.as_slice()].iter().copied());
                     rule_of.push(ri as u32);
