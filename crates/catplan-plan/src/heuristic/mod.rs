@@ -140,6 +140,16 @@ impl Heuristic {
         }
     }
 
+    /// Greedy searches estimate with unit action costs where the rules' costs differ, as
+    /// LAMA's first iteration does ([`Relaxation::use_unit_costs`]); hmax keeps the costs.
+    pub(crate) fn use_unit_costs(&mut self) {
+        if let Heuristic::Relaxed { relax, kind } = self {
+            if *kind != RelaxedKind::Max && relax.has_varied_costs() {
+                relax.use_unit_costs();
+            }
+        }
+    }
+
     /// Whether [`Heuristic::evaluate`] can also estimate without negative conditions, and
     /// the estimate differs for some state.
     pub(crate) fn has_plain(&self) -> bool {

@@ -937,6 +937,29 @@ impl Relaxation {
         out
     }
 
+    /// Counts every rule's ground action as one (LAMA's first iteration estimates with unit
+    /// costs: where actions cost nothing, as elevators' boarding does, costed estimates are
+    /// flat and a greedy search wanders). Auxiliary actions of split rules still cost nothing.
+    pub(crate) fn use_unit_costs(&mut self) {
+        let first_goal = self.costs.first_goal;
+        let each = (0..self.n_pre.len())
+            .map(|a| {
+                let aux = self.adds(a).first().is_some_and(|&f| self.auxiliary[f as usize]);
+                if a >= first_goal || aux {
+                    0.0
+                } else {
+                    1.0
+                }
+            })
+            .collect();
+        self.costs = ActionCosts::new(each, first_goal);
+    }
+
+    /// Whether the rules' ground actions cost different amounts (zero included).
+    pub(crate) fn has_varied_costs(&self) -> bool {
+        self.costs.same.is_none_or(|c| c != 1.0)
+    }
+
     /// Whether some negative condition is part of the relaxation ([`negation`]).
     pub(crate) fn has_negation(&self) -> bool {
         !self.negated.is_empty()

@@ -210,7 +210,10 @@ impl<'p, 'c> Engine<'p, 'c> {
         let goal = GoalChecker::new(&problem.goal);
         let pinned = problem.identifying_labels();
         let init = keep_labels(&problem.init, &pinned);
-        let heuristic = Heuristic::new(heuristic, problem, &init, budget.deadline());
+        let mut heuristic = Heuristic::new(heuristic, problem, &init, budget.deadline());
+        if matches!(config.algorithm, Algorithm::Gbfs | Algorithm::LazyGbfs) {
+            heuristic.use_unit_costs();
+        }
         let mut store = StateStore::new(config.dedupe).with_rigid_seed(&init, &problem.rules);
         let Lookup::New(root) = store.insert(init) else { unreachable!("the store starts empty") };
         let facts = vec![heuristic.relaxation().map(|r| r.init_facts())];
