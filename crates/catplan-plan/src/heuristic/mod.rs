@@ -107,6 +107,9 @@ pub(crate) enum Heuristic {
     Fallback { min_cost: f64, kind: Fallback },
 }
 
+/// A preferred ground action's rule, the `L` parts that key it and their facts.
+pub(crate) type Binding<'a> = (usize, Vec<(ObId, Part)>, &'a [u32]);
+
 impl Heuristic {
     /// The heuristic `kind` for `problem` from its (pin-labelled) initial state `init`.
     /// A relaxation not built by `deadline` gives way to the fallback estimate (the search
@@ -189,7 +192,7 @@ impl Heuristic {
     /// The ground action of a successor (for preferred operators).
     /// The rule of a preferred ground action and the `L` parts and facts that key it (see
     /// [`Relaxation::binding_of`]).
-    pub(crate) fn binding_of(&self, a: u32) -> Option<(usize, Vec<(ObId, Part)>, &[u32])> {
+    pub(crate) fn binding_of(&self, a: u32) -> Option<Binding<'_>> {
         let relax = self.relaxation()?;
         let (rule, key, facts) = relax.binding_of(a)?;
         Some((rule, key.iter().map(|&i| relax.flat_part(rule, i)).collect(), facts))

@@ -957,7 +957,7 @@ impl Relaxation {
 
     /// Whether the rules' ground actions cost different amounts (zero included).
     pub(crate) fn has_varied_costs(&self) -> bool {
-        self.costs.same.is_none_or(|c| c != 1.0)
+        self.costs.same != Some(1.0)
     }
 
     /// Whether some negative condition is part of the relaxation ([`negation`]).
