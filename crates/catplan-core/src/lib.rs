@@ -34,6 +34,7 @@
 // Errors carry the names a user needs to see; they are built only on failure paths.
 #![allow(clippy::result_large_err)]
 
+pub mod amalgam;
 mod applicable;
 mod chunked;
 pub mod colimit;
@@ -43,6 +44,7 @@ mod dpo;
 pub mod elements;
 pub mod error;
 pub mod expr;
+mod extension;
 pub mod hom;
 pub mod iso;
 pub mod limit;
@@ -54,6 +56,7 @@ pub mod schema;
 pub mod unionfind;
 pub mod value;
 
+pub use amalgam::ForallBlock;
 pub use colimit::{coequalizer, colimit, colimit_in, coproduct, pushout, Colimit};
 pub use cset::{CSet, Part, PathValue, UNDEF};
 pub use error::{CSetError, ColimitError, MorphismError, SchemaError};

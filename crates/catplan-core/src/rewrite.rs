@@ -12,9 +12,11 @@
 //! the result `H` is the pushout of `D <- K -> R` (D plus what R adds, glued along K).
 //! Negative application conditions (NACs) reject matches that extend to a forbidden pattern.
 
+use crate::amalgam::{CompiledBlock, ForallBlock};
 use crate::applicable::EffectChecks;
-use crate::cset::{CSet, Part, UNDEF};
+use crate::cset::{CSet, Part};
 use crate::expr::{EvalError, Expr};
+use crate::extension::initial_values;
 use crate::hom::{Assignment, HomOptions, ObSet, SearchPlan};
 use crate::morphism::Morphism;
 use crate::schema::{AttrId, AttrTypeId, HomId, ObId};
@@ -82,6 +84,8 @@ pub struct Rule {
     /// Per object type, per `R` part the rule creates: the base of its name (`q`, or
     /// `q.part_is` for what `q` implies), if it has one.
     created_names: Vec<Vec<Option<Arc<str>>>>,
+    /// Quantified sub-patterns (`forall` blocks), rewritten with the base by amalgamation.
+    blocks: Vec<ForallBlock>,
 }
 
 /// Why a rule is malformed.
@@ -106,6 +110,9 @@ pub enum RuleError {
         /// What fails.
         err: crate::error::MorphismError,
     },
+    /// A `forall` block does not extend the rule (see [`Rule::add_forall`]).
+    #[error("forall block: {0}")]
+    BadBlock(String),
 }
 
 /// A part that a [`Violation`] names: one of the state, or one the rule's effect adds.
@@ -363,6 +370,13 @@ pub enum RewriteError {
         /// Why.
         err: EvalError,
     },
+    /// The copies of a rule's `forall` blocks disagree (one merges or keeps into its effect
+    /// what another deletes), so the amalgamated rule does not exist.
+    #[error("the forall blocks disagree: {reason}")]
+    Amalgamation {
+        /// What disagrees.
+        reason: String,
+    },
 }
 
 /// A match of a rule's left-hand side in a state: the image of every part and variable.
@@ -459,6 +473,7 @@ impl Rule {
             kept,
             keys: true,
             created_names,
+            blocks: Vec::new(),
         })
     }
 
@@ -499,6 +514,30 @@ impl Rule {
         map.check(&self.lhs, &n).map_err(|err| RuleError::BadNac { index: self.nacs.len(), err })?;
         self.nacs.push(Nac { n, map, monic });
         Ok(())
+    }
+
+    /// Adds a quantified sub-pattern (`forall` block): `block` is the rule extended by the
+    /// block's pattern, `embed_l`, `embed_k`, `embed_r` how this rule's `L`, `K`, `R` sit in
+    /// its. A rewrite then also applies one copy of the block per extension of the match.
+    ///
+    /// # Errors
+    /// [`RuleError::BadBlock`] if the maps are not monic homomorphisms whose squares commute,
+    /// or the block holds blocks itself.
+    pub fn add_forall(
+        &mut self,
+        block: Rule,
+        embed_l: Morphism,
+        embed_k: Morphism,
+        embed_r: Morphism,
+    ) -> Result<(), RuleError> {
+        let b = ForallBlock::new(self, block, embed_l, embed_k, embed_r)?;
+        self.blocks.push(b);
+        Ok(())
+    }
+
+    /// The rule's `forall` blocks.
+    pub fn blocks(&self) -> &[ForallBlock] {
+        &self.blocks
     }
 
     /// The precondition pattern `L`.
@@ -575,7 +614,8 @@ impl Rule {
         let s = self.lhs.schema();
         let may_glue = |o: ObId| !self.monic.contains(o) || self.shared.iter().any(|sh| sh.0 == o);
         let may_conflict = s.obs().any(|o| !s.attrs_of(o).is_empty() && may_glue(o));
-        CompiledRule { rule: self, plan, nacs, may_conflict, effects: EffectChecks::new(self) }
+        let blocks = self.blocks.iter().map(CompiledBlock::new).collect();
+        CompiledRule { rule: self, plan, nacs, may_conflict, effects: EffectChecks::new(self), blocks }
     }
 
     /// All gluing-condition violations of a match (none means the rewrite exists).
@@ -654,7 +694,12 @@ impl Rule {
 
     /// The concrete value that part `p` of `R` gives attribute `a` at a match, if any: a
     /// constant of `R`, or the value bound to the `L` variable behind an `R` variable.
-    fn rhs_value(&self, p: Part, a: AttrId, var: &dyn Fn(AttrTypeId, u32) -> Option<Value>) -> Option<Value> {
+    pub(crate) fn rhs_value(
+        &self,
+        p: Part,
+        a: AttrId,
+        var: &dyn Fn(AttrTypeId, u32) -> Option<Value>,
+    ) -> Option<Value> {
         let t = self.lhs.schema().attr_codom(a);
         let v = match self.rhs.attr(p, a) {
             Value::Var(j) => {
@@ -676,7 +721,17 @@ impl Rule {
     /// computations of updated attributes.
     pub fn rewrite(&self, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
         self.check_match(x, m)?;
-        crate::dpo::apply(self, x.clone(), m)
+        self.apply_checked(x.clone(), m)
+    }
+
+    /// The rewrite at a match known to meet the gluing conditions: with `forall` blocks the
+    /// amalgamated one.
+    fn apply_checked(&self, x: CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+        if self.blocks.is_empty() {
+            return crate::dpo::apply(self, x, m);
+        }
+        let blocks: Vec<CompiledBlock<'_>> = self.blocks.iter().map(CompiledBlock::new).collect();
+        crate::amalgam::rewrite(self, &blocks, x, m)
     }
 
     /// Like [`Rule::rewrite`], consuming the state: columns not shared with another state are
@@ -686,7 +741,7 @@ impl Rule {
     /// As [`Rule::rewrite`] (the state is dropped on error).
     pub fn rewrite_owned(&self, x: CSet, m: &Match) -> Result<Rewritten, RewriteError> {
         self.check_match(&x, m)?;
-        crate::dpo::apply(self, x, m)
+        self.apply_checked(x, m)
     }
 
     /// Like [`Rule::rewrite`] for a match that [`CompiledRule`] found in `x`, which holds by
@@ -696,7 +751,7 @@ impl Rule {
     /// An attribute conflict or a failed computed update, as [`Rule::rewrite`].
     pub fn rewrite_found(&self, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
         debug_assert!(self.check_match(x, m).is_ok(), "a found match is valid");
-        crate::dpo::apply(self, x.clone(), m)
+        self.apply_checked(x.clone(), m)
     }
 
     /// Checks that `m` is a homomorphism `L -> x` satisfying the gluing conditions.
@@ -753,6 +808,8 @@ pub struct CompiledRule<'a> {
     may_conflict: bool,
     /// The checks of merges and keys the effect needs.
     effects: EffectChecks,
+    /// The `forall` blocks' extension searches.
+    blocks: Vec<CompiledBlock<'a>>,
 }
 
 /// Counts of candidate matches rejected, by reason (for "why is there no match?").
@@ -781,6 +838,19 @@ pub struct Rejections {
 }
 
 impl CompiledRule<'_> {
+    /// Rewrites `x` at a match this search found in `x` (the amalgamated rewrite where the
+    /// rule has `forall` blocks, with their searches compiled here).
+    ///
+    /// # Errors
+    /// As [`Rule::rewrite_found`]; with blocks also gluing violations and conflicts of the
+    /// amalgamated rule.
+    pub fn rewrite(&self, x: &CSet, m: &Match) -> Result<Rewritten, RewriteError> {
+        if self.blocks.is_empty() {
+            return self.rule.rewrite_found(x, m);
+        }
+        crate::amalgam::rewrite(self.rule, &self.blocks, x.clone(), m)
+    }
+
     /// Calls `f` with each valid match in `x`, in a fixed order, until it breaks.
     pub fn for_each_match(&self, x: &CSet, f: &mut dyn FnMut(&Match) -> ControlFlow<()>) -> ControlFlow<()> {
         self.search(x, &mut None, f)
@@ -930,25 +1000,10 @@ impl CompiledRule<'_> {
         f: &mut dyn FnMut(&Assignment<'_>) -> ControlFlow<()>,
     ) -> ControlFlow<()> {
         let (nac, map) = (&self.nacs[index], &self.rule.nacs[index].map);
-        // The image of each bound N part: the match's image of any L part sent there; L parts
-        // sent to one N part must agree, or the NAC cannot apply.
-        let mut values = Vec::with_capacity(nac.bound.len());
-        for &(o, y) in &nac.bound {
-            let mut img = UNDEF;
-            for xl in self.rule.lhs.parts(o).filter(|&xl| map.at(o, xl) == y) {
-                let v = get(o, xl);
-                if img != UNDEF && img != v {
-                    return ControlFlow::Continue(());
-                }
-                img = v;
-            }
-            values.push(img);
+        // L parts sent to one N part must have one image, or the NAC cannot apply.
+        match initial_values(&self.rule.lhs, map, &nac.bound, &nac.bound_vars, get, var) {
+            Some((values, vars)) => nac.plan.run_with_vars(x, &values, &vars, None, f),
+            None => ControlFlow::Continue(()),
         }
-        let mut vars = Vec::with_capacity(nac.bound_vars.len());
-        for &(t, j) in &nac.bound_vars {
-            let src = map.var_component(t).iter().position(|v| *v == Value::Var(j));
-            vars.push(src.and_then(|i| var(t, i as u32)).unwrap_or(Value::Var(u32::MAX)));
-        }
-        nac.plan.run_with_vars(x, &values, &vars, None, f)
     }
 }
