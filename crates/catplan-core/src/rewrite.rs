@@ -535,6 +535,12 @@ impl Rule {
         Ok(())
     }
 
+    /// The rule without its `forall` blocks (the base alone).
+    pub fn without_blocks(mut self) -> Rule {
+        self.blocks.clear();
+        self
+    }
+
     /// The rule's `forall` blocks.
     pub fn blocks(&self) -> &[ForallBlock] {
         &self.blocks

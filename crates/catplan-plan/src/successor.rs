@@ -146,9 +146,10 @@ impl<'p> Successors<'p> {
     /// Rewrites `x` by a rule at a match that [`Successors::for_each_match`] found in `x`.
     ///
     /// # Errors
-    /// As [`Rule::rewrite_found`] (only rules that compute attributes can fail).
+    /// As [`Rule::rewrite_found`] (only rules that compute attributes or have `forall`
+    /// blocks can fail).
     pub fn apply(&self, x: &CSet, rule: usize, m: &Match) -> Result<Rewritten, RewriteError> {
-        self.rules[rule].rewrite_found(x, m)
+        self.compiled[rule].rewrite(x, m)
     }
 
     /// Every successor of `x`: each valid match of each rule, flattened, with the rewrite. A

@@ -26,18 +26,24 @@ pub(in crate::heuristic) fn relaxed_view<'p>(
     problem: &'p Problem,
     init: &'p CSet,
 ) -> Result<(Cow<'p, Problem>, Cow<'p, CSet>), String> {
-    if let Some(r) = problem.rules.iter().find(|r| !r.r().is_monic()) {
+    let flat = conditional_effects(&problem.rules);
+    let all = flat.as_deref().unwrap_or(&problem.rules);
+    if let Some(r) = all.iter().find(|r| !r.r().is_monic()) {
         return Err(format!("rule `{}` merges kept elements", r.name));
     }
     let s = &problem.schema;
-    let drop_attrs = s.attrs().len() > 0 && problem.rules.iter().any(changes_attributes);
+    let drop_attrs = s.attrs().len() > 0 && all.iter().any(changes_attributes);
     let has_keys = s.uniques().iter().any(|u| !on_all_legs(s, u));
     if !drop_attrs && !has_keys {
-        return Ok((Cow::Borrowed(problem), Cow::Borrowed(init)));
+        return Ok(match flat {
+            None => (Cow::Borrowed(problem), Cow::Borrowed(init)),
+            Some(rules) => (Cow::Owned(with_rules(problem, rules)), Cow::Borrowed(init)),
+        });
     }
     let rs = Arc::new(relaxed_schema(s, drop_attrs));
     let keep = !drop_attrs;
-    let rules = problem.rules.iter().map(|r| retype_rule(r, &rs, keep)).collect::<Result<_, _>>()?;
+    let rules: Vec<Rule> = all.iter().map(|r| retype_rule(r, &rs, keep)).collect::<Result<_, _>>()?;
+    let rules_len = rules.len();
     let goal = Goal {
         pattern: retype(&problem.goal.pattern, &rs),
         pins: problem.goal.pins.clone(),
@@ -49,11 +55,43 @@ pub(in crate::heuristic) fn relaxed_view<'p>(
         init: retype(&problem.init, &rs),
         rules,
         goal,
-        generator_order: problem.generator_order.clone(),
+        generator_order: generator_orders(problem, rules_len),
         named_elements: problem.named_elements,
         avoid: Vec::new(),
     };
     Ok((Cow::Owned(view), Cow::Owned(retype(init, &rs))))
+}
+
+/// Where some rule has `forall` blocks: every rule without them, then each block as an action
+/// of its own at its rule's cost (its rule extended by the block's pattern and effect). In the
+/// delete relaxation a block is a conditional effect, and an action per conditional effect,
+/// its condition added to the precondition, is Fast Downward's reading (admissible for hmax).
+/// The rules keep their indices, so real steps still map to their relaxed actions.
+fn conditional_effects(rules: &[Rule]) -> Option<Vec<Rule>> {
+    if rules.iter().all(|r| r.blocks().is_empty()) {
+        return None;
+    }
+    let bases = rules.iter().map(|r| r.clone().without_blocks());
+    let blocks = rules.iter().flat_map(|r| {
+        r.blocks().iter().map(move |b| {
+            let mut rule = b.rule().clone();
+            rule.cost = r.cost;
+            rule
+        })
+    });
+    Some(bases.chain(blocks).collect())
+}
+
+/// `problem` with other rules (each rule beyond the problem's prints in the default order).
+fn with_rules(problem: &Problem, rules: Vec<Rule>) -> Problem {
+    Problem { generator_order: generator_orders(problem, rules.len()), rules, ..problem.clone() }
+}
+
+/// The problem's generator orders for `n` rules (the default order past its own).
+fn generator_orders(problem: &Problem, n: usize) -> Vec<Vec<String>> {
+    let mut g = problem.generator_order.clone();
+    g.resize(n, Vec::new());
+    g
 }
 
 /// Whether a rule gives some attribute a value other than the one it matched: an update, or
