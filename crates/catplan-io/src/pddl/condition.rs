@@ -278,8 +278,24 @@ impl<'a> Reader<'a> {
         Ok(vars)
     }
 
+    /// How many variables are in scope (to [`Reader::truncate`] back to).
+    pub(crate) fn depth(&self) -> usize {
+        self.scope.len()
+    }
+
+    /// Drops the variables declared since the scope had `depth` of them.
+    pub(crate) fn truncate(&mut self, depth: usize) {
+        self.scope.truncate(depth);
+    }
+
+    /// Declares the variables of a `forall` effect as own variables numbered after `outer`
+    /// (the enclosing `forall`s' variables) and returns them.
+    pub(crate) fn declare_own(&mut self, variables: &[TypedName], outer: &[NParam]) -> Result<Vec<NParam>, PddlError> {
+        self.declare(variables, outer.len(), NTerm::Own)
+    }
+
     /// A term: a variable in scope, or an object that may be named here.
-    fn term(&self, t: &Term) -> Result<NTerm, PddlError> {
+    pub(crate) fn term(&self, t: &Term) -> Result<NTerm, PddlError> {
         match t {
             Term::Variable(n) => {
                 self.scope.iter().rev().find(|(s, _)| s == n.as_str()).map(|&(_, t)| t).ok_or_else(|| {

@@ -25,10 +25,12 @@
 //! assert_eq!(task.ipc_plan(&result.steps), "(turn-on b)\n; cost = 1 (unit cost)\n");
 //! ```
 
+mod blocks;
 mod cat;
 mod condition;
 mod error;
 mod export;
+mod forall;
 mod lower;
 pub(crate) mod names;
 mod normalize;
@@ -96,7 +98,8 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
     let compat = lower::Compat::new(&task);
     let protos = variants::all_protos(&task, &compat, domain_src)?;
     let goal = lower::goal_proto(&task, &compat, problem_src)?;
-    let t = translate::translate(&task, protos, goal.as_ref(), options.identify_objects);
+    let blocks = blocks::lower_all(&task, &protos, domain_src)?;
+    let t = translate::translate(&task, protos, blocks, goal.as_ref(), options.identify_objects);
     Ok(PddlTask {
         problem: t.problem,
         domain_name: task.domain_name.clone(),

@@ -108,6 +108,8 @@ pub(crate) struct NAction {
     pub(crate) del: Vec<NAtom<NTerm>>,
     /// Its conditional effects, `(when c e)`.
     pub(crate) when: Vec<NWhen>,
+    /// Its universally quantified effects, `(forall (?v ...) e)`, as blocks.
+    pub(crate) forall: Vec<super::forall::NForall>,
     /// The constant `(increase (total-cost) N)` of its effect, or 1.
     pub(crate) cost: f64,
     pub(crate) span: Span,
@@ -338,8 +340,11 @@ fn read_action(
     if let Some(c) = &a.precondition {
         reader.read(c)?;
     }
-    let (mut add, mut del, mut cost, mut when) = (Vec::new(), Vec::new(), None, Vec::new());
+    let (mut add, mut del, mut cost, mut when, mut forall) = (Vec::new(), Vec::new(), None, Vec::new(), Vec::new());
     if let Some(e) = &a.effect {
+        let (e, foralls) = super::forall::split(e);
+        forall = super::forall::read_all(dc, &mut reader, &foralls)?;
+        let e = &e;
         let (mut effs, mut whens) = (Vec::new(), Vec::new());
         flatten_effect(dc, e, &mut effs, &mut cost, Some(&mut whens))?;
         (add, del) = effect_atoms(&reader, &effs)?;
@@ -362,6 +367,7 @@ fn read_action(
         add,
         del,
         when,
+        forall,
         cost: cost.unwrap_or(1.0),
         span: a.span,
     };

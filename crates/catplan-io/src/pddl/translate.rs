@@ -5,6 +5,7 @@
 use super::lower::{minimal_types, GoalProto, Nac, Var};
 use super::names::{capitalised, cat_ident, Names};
 use super::normalize::{NAtom, NTask};
+use super::blocks::{add_blocks, BlockProto};
 use super::variants::Proto;
 use catplan_core::{CSet, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, UNDEF};
 use catplan_plan::{Forbid, Goal, Pin, Problem};
@@ -117,6 +118,7 @@ fn mark_used(pred_used: &mut [bool], type_used: &mut [bool], atoms: &[NAtom<usiz
 pub(crate) fn translate(
     task: &NTask,
     protos: Vec<Proto>,
+    blocks: Vec<Vec<BlockProto>>,
     goal: Option<&GoalProto>,
     identify_objects: bool,
 ) -> Translated {
@@ -137,6 +139,17 @@ pub(crate) fn translate(
                 marked[c] = true;
             }
         }
+    }
+    for b in blocks.iter().flatten() {
+        let atoms: Vec<NAtom<usize>> = b.atoms().cloned().collect();
+        mark_used(&mut pred_used, &mut type_used, &atoms, &b.own, &[]);
+        for v in &b.own {
+            v.types.iter().for_each(|&t| type_used[t] = true);
+            if let Some(c) = v.constant {
+                marked[c] = true;
+            }
+        }
+        b.neq.iter().for_each(|&(_, o)| marked[o] = true);
     }
     if let Some(g) = goal {
         mark_used(&mut pred_used, &mut type_used, &g.cond.pre, &g.cond.vars, &g.forbids);
@@ -277,7 +290,7 @@ pub(crate) fn translate(
     let mut rule_names = Names::new();
     let mut rules = Vec::new();
     let mut infos = Vec::new();
-    for proto in protos {
+    for (proto, blocks) in protos.into_iter().zip(blocks) {
         let base = cat_ident(&task.actions[proto.action].name.to_lowercase());
         let name = rule_names.fresh(&base);
         let mut gen_names = Names::new();
@@ -285,7 +298,7 @@ pub(crate) fn translate(
             gen_names.reserve(schema.ob_name(o));
         }
         let gens: Vec<String> = proto.cond.vars.iter().map(|v| gen_names.fresh(&cat_ident(&v.name))).collect();
-        rules.push(build_rule(task, &layout, &schema, &proto, &name, &gens));
+        rules.push(build_rule(task, &layout, &schema, (&proto, &blocks), &name, &gens));
         infos.push(RuleInfo { proto, name, gens });
     }
 
@@ -335,7 +348,7 @@ fn kept_parents(task: &NTask, kept: &[bool], t: usize) -> Vec<usize> {
 
 /// Adds the elements of an object (or pattern variable) of the given types: one per kept type
 /// it has, joined by the is-a morphisms; returns the element per type (`UNDEF` elsewhere).
-fn add_object(task: &NTask, layout: &Layout, x: &mut CSet, types: &[usize], label: Option<&str>) -> Vec<Part> {
+pub(crate) fn add_object(task: &NTask, layout: &Layout, x: &mut CSet, types: &[usize], label: Option<&str>) -> Vec<Part> {
     let has = task.closure(types);
     let mut e = vec![UNDEF; task.types.len()];
     for &t in &layout.kept_order {
@@ -447,7 +460,7 @@ fn pin_all(layout: &Layout, e: &[Part], label: &str) -> Vec<Pin> {
 
 /// Adds a fact `a` over variables whose elements are `elems` (`unit` is the unit element,
 /// for a nullary predicate).
-fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>], unit: Part) {
+pub(crate) fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>], unit: Part) {
     let f = x.add_part(layout.pred_ob[a.pred].expect("used predicate"));
     for (k, &v) in a.args.iter().enumerate() {
         x.set_subpart(f, layout.legs[a.pred][k], elems[v][layout.leg_type[a.pred][k]]);
@@ -458,7 +471,7 @@ fn add_fact(layout: &Layout, x: &mut CSet, a: &NAtom<usize>, elems: &[Vec<Part>]
 }
 
 /// The inclusion of `small` into `big`, where `big` was built by adding parts after `small`'s.
-fn prefix_map(small: &CSet, big: &CSet) -> Morphism {
+pub(crate) fn prefix_map(small: &CSet, big: &CSet) -> Morphism {
     let s = small.schema();
     let components = s.obs().map(|o| small.parts(o).collect()).collect();
     let var_components = s.attrtypes().map(|_| Vec::new()).collect();
@@ -468,7 +481,14 @@ fn prefix_map(small: &CSet, big: &CSet) -> Morphism {
 /// One rule: `I` = variables, markers, kept then deleted facts; `K` = `I` without the
 /// deleted facts; `O` = `K` plus the added facts; one negative application condition per
 /// pattern of its negative conditions.
-fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, name: &str, gens: &[String]) -> Rule {
+fn build_rule(
+    task: &NTask,
+    layout: &Layout,
+    schema: &Arc<Schema>,
+    (p, blocks): (&Proto, &[BlockProto]),
+    name: &str,
+    gens: &[String],
+) -> Rule {
     let mut k = CSet::new(schema.clone());
     let nac_atoms = p.nacs.iter().flat_map(|n| &n.atoms);
     let nullary = p.cond.pre.iter().chain(&p.add).chain(nac_atoms).any(|a| a.args.is_empty());
@@ -515,6 +535,7 @@ fn build_rule(task: &NTask, layout: &Layout, schema: &Arc<Schema>, p: &Proto, na
         let map = prefix_map(&lhs, &n);
         rule.add_nac_with_monic(n, map, monic).expect("the inclusion is natural");
     }
+    add_blocks(task, layout, blocks, &elems, unit, &mut rule);
     rule
 }
 
