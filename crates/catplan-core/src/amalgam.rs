@@ -17,7 +17,7 @@ use crate::cset::{CSet, Part, UNDEF};
 use crate::extension::initial_values;
 use crate::hom::{Assignment, SearchPlan};
 use crate::morphism::Morphism;
-use crate::rewrite::{CompiledRule, Match, RewriteError, Rewritten, Rule, RuleError, Violation};
+use crate::rewrite::{BlockCopy, CompiledRule, Match, RewriteError, Rewritten, Rule, RuleError, Violation};
 use crate::schema::{AttrId, AttrTypeId, ObId};
 use crate::unionfind::UnionFind;
 use crate::value::Value;
@@ -153,7 +153,12 @@ pub(crate) fn rewrite(
     let copies: Vec<Copy<'_>> = exts.iter().map(|(b, e)| Copy { block: blocks[*b].block, ext: e }).collect();
     let star = Amalgam::build(rule, &copies, &x, m)?;
     let mut out = star.rule.rewrite_owned(x, &star.at)?;
-    out.rhs_images = star.base_images(rule, &out.rhs_images);
+    out.copies = exts
+        .iter()
+        .zip(&star.copy_r)
+        .map(|((b, e), map)| BlockCopy { block: *b, ext: e.clone(), rhs_images: images_of(map, &out.rhs_images) })
+        .collect();
+    out.rhs_images = images_of(&star.base_r, &out.rhs_images);
     Ok(out)
 }
 
@@ -169,6 +174,8 @@ struct Amalgam {
     at: Match,
     /// Per object type, per base `R` part: its part of the amalgamated `R`.
     base_r: Vec<Vec<Part>>,
+    /// The same for each copy's `R_b`.
+    copy_r: Vec<Vec<Vec<Part>>>,
 }
 
 /// Per object type, per `R` part of a rule: the first `K` part `r` sends there.
@@ -274,15 +281,15 @@ impl Amalgam {
         let rmap = sides.r_map(&kstar, &rstar);
         let star = Rule::new(&rule.name, lstar, kstar, rstar, lmap, rmap).map_err(|e| amalgam_error(e.to_string()))?;
         let star = if rule.checks_keys() { star } else { star.without_keys() };
-        Ok(Amalgam { rule: star, at, base_r })
+        Ok(Amalgam { rule: star, at, base_r, copy_r })
     }
+}
 
-    /// The images in the result of the base rule's `R` parts, from those of the amalgamated `R`.
-    fn base_images(&self, rule: &Rule, images: &[Vec<Part>]) -> Vec<Vec<Part>> {
-        let s = rule.lhs().schema();
-        let image = |o: ObId, q: Part| if q == UNDEF { UNDEF } else { images[o.idx()][q as usize] };
-        s.obs().map(|o| self.base_r[o.idx()].iter().map(|&q| image(o, q)).collect()).collect()
-    }
+/// The images in the result of a rule's `R` parts (`map` to the amalgamated `R`), from those
+/// of the amalgamated `R`'s parts.
+fn images_of(map: &[Vec<Part>], images: &[Vec<Part>]) -> Vec<Vec<Part>> {
+    let image = |o: usize, q: Part| if q == UNDEF { UNDEF } else { images[o][q as usize] };
+    map.iter().enumerate().map(|(o, col)| col.iter().map(|&q| image(o, q)).collect()).collect()
 }
 
 /// Per object type, per part of `codom`: the part of the domain a monic `components` sends there.

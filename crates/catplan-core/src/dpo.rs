@@ -155,7 +155,7 @@ pub(crate) fn apply(rule: &Rule, x: CSet, m: &Match) -> Result<Rewritten, Rewrit
         .map(|&sl| tr.slots[sl])
         .filter(|&(_, id)| id != UNDEF)
         .collect();
-    Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves })
+    Ok(Rewritten { state: h, deleted, added, merged, rhs_images, moves: tr.moves, copies: Vec::new() })
 }
 
 /// Names what the rewrite created after the effect's generators and a serial new in this

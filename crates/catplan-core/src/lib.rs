@@ -69,6 +69,8 @@ pub use iso::{invariant_hash, is_isomorphic, isomorphism, isomorphisms};
 pub use limit::{equalizer, limit, limit_in, product, pullback, terminal, Limit};
 pub use morphism::Morphism;
 pub use present::{elaborate, representable, Elaborated, PresEquation, PresentError, Presentation, Rhs, Term};
-pub use rewrite::{CompiledRule, Element, Match, Nac, RewriteError, Rewritten, Rule, RuleError, Update, Violation};
+pub use rewrite::{
+    BlockCopy, CompiledRule, Element, Match, Nac, RewriteError, Rewritten, Rule, RuleError, Update, Violation,
+};
 pub use schema::{AttrId, AttrTypeId, HomId, ObId, Path, Schema, SchemaBuilder, ValueType};
 pub use value::Value;

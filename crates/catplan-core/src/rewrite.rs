@@ -412,6 +412,21 @@ pub struct Rewritten {
     pub rhs_images: Vec<Vec<Part>>,
     /// Renumberings done by removals, in order: part `from` of `ob` now has id `to`.
     pub moves: Vec<(ObId, Part, Part)>,
+    /// With `forall` blocks: each copy of a block the amalgamated rewrite applied.
+    pub copies: Vec<BlockCopy>,
+}
+
+/// One copy of a `forall` block in an amalgamated rewrite: which block, where its pattern
+/// matched, and where its effect's parts are in the result.
+#[derive(Clone, Debug)]
+pub struct BlockCopy {
+    /// The block (index in [`Rule::blocks`]).
+    pub block: usize,
+    /// The extension `L_b -> X` of the match.
+    pub ext: Morphism,
+    /// The image in `H` of every part of the block's `R_b` (`UNDEF` for one another copy
+    /// deleted).
+    pub rhs_images: Vec<Vec<Part>>,
 }
 
 impl Rewritten {
@@ -539,6 +554,12 @@ impl Rule {
     pub fn without_blocks(mut self) -> Rule {
         self.blocks.clear();
         self
+    }
+
+    /// This rule, then each of its blocks' rules: together, all a rewrite by it may match,
+    /// delete, add or change.
+    pub fn and_blocks(&self) -> impl Iterator<Item = &Rule> + '_ {
+        std::iter::once(self).chain(self.blocks.iter().map(ForallBlock::rule))
     }
 
     /// The rule's `forall` blocks.

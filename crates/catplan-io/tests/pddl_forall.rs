@@ -40,7 +40,9 @@ fn problems(dir: &Path) -> Vec<PathBuf> {
     let mut out: Vec<PathBuf> = std::fs::read_dir(dir)
         .unwrap()
         .map(|e| e.unwrap().path())
-        .filter(|p| p.extension().is_some_and(|x| x == "pddl") && !p.file_name().unwrap().to_string_lossy().contains("domain"))
+        .filter(|p| {
+            p.extension().is_some_and(|x| x == "pddl") && !p.file_name().unwrap().to_string_lossy().contains("domain")
+        })
         .collect();
     out.sort();
     out
@@ -53,7 +55,11 @@ fn lights_hand_worked_optimal_cost() {
     // `flip-room r2` turns c on (d stays off: it is broken). 4 steps, each needed.
     let (dp, pp) = (data("lights-domain.pddl"), data("lights-p1.pddl"));
     let task = load(&read(&dp), &read(&pp)).unwrap_or_else(|e| panic!("{}", e.render("lights", &read(&dp))));
-    for (alg, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Astar, HeuristicKind::Blind), (Algorithm::Bfs, HeuristicKind::Blind)] {
+    for (alg, h) in [
+        (Algorithm::Astar, HeuristicKind::HMax),
+        (Algorithm::Astar, HeuristicKind::Blind),
+        (Algorithm::Bfs, HeuristicKind::Blind),
+    ] {
         let r = search(&task, alg, h, 60);
         assert_eq!(r.cost, Some(4.0), "{alg:?}/{h:?}: {:?}", r.status);
         validate(&task.problem, &r.steps).unwrap();
@@ -66,22 +72,71 @@ fn lights_hand_worked_optimal_cost() {
     }
 }
 
+/// `(domain, problem, optimal cost)` of `tests/data/forall/optimal.json`.
+fn optimal_instances() -> Vec<(String, String, u64)> {
+    let v: serde_json::Value = serde_json::from_str(&read(&data("optimal.json"))).expect("valid JSON");
+    let costs = v["optimal_cost"].as_object().expect("an object");
+    costs
+        .iter()
+        .map(|(k, c)| {
+            let (d, p) = k.split_once('/').expect("domain/problem");
+            (d.to_string(), p.to_string(), c.as_u64().expect("a cost"))
+        })
+        .collect()
+}
+
 #[test]
-fn explore() {
-    for dom in ["miconic-simpleadl", "schedule", "assembly"] {
-        let Some(dir) = ipc(dom) else { continue };
-        let d = read(&dir.join("domain.pddl"));
+fn a_star_with_hmax_finds_fast_downwards_optimal_costs() {
+    let fd = fast_downward_tool();
+    let val = validate_tool();
+    for (domain, problem, cost) in optimal_instances() {
+        let Some(dir) = ipc(&domain) else { return };
+        let (dp, pp) = (dir.join("domain.pddl"), dir.join(format!("{problem}.pddl")));
+        let task =
+            load(&read(&dp), &read(&pp)).unwrap_or_else(|e| panic!("{problem}: {}", e.render("domain", &read(&dp))));
+        let r = search(&task, Algorithm::Astar, HeuristicKind::HMax, 600);
+        assert_eq!(r.cost, Some(cost as f64), "{domain}/{problem}: {:?}", r.status);
+        validate(&task.problem, &r.steps).unwrap_or_else(|e| panic!("{domain}/{problem}: {e}"));
+        if let Some(val) = &val {
+            val_check(val, &dp, &pp, &task.ipc_plan(&r.steps)).unwrap_or_else(|e| panic!("{domain}/{problem}: {e}"));
+        }
+        if let Some(fd) = &fd {
+            assert_eq!(fd_optimal_cost(fd, &dp, &pp), cost, "{domain}/{problem}: optimal.json is out of date");
+        }
+    }
+}
+
+/// Every problem of the IPC domains with `forall` effects imports (`assembly` also needs
+/// universal and disjunctive preconditions, which this import does not read yet, so it is
+/// checked to refuse those only); the small ones plan, and VAL accepts their plans.
+#[test]
+fn ipc_forall_domains_import_and_their_plans_are_valid() {
+    let val = validate_tool();
+    for domain in ["miconic-simpleadl", "schedule"] {
+        let Some(dir) = ipc(domain) else { return };
+        let dp = dir.join("domain.pddl");
+        let d = read(&dp);
         for pp in problems(&dir) {
             let p = read(&pp);
-            let t0 = std::time::Instant::now();
-            match load(&d, &p) {
-                Err(e) => eprintln!("{dom} {}: {}", pp.display(), e.render("d", &d)),
-                Ok(task) => {
-                    let r = search(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, 20);
-                    eprintln!("{dom} {}: {:?} cost {:?} {:.2}s rules {}", pp.display(), r.status, r.cost, t0.elapsed().as_secs_f64(), task.problem.rules.len());
-                    if r.solved() { validate(&task.problem, &r.steps).unwrap(); }
-                }
+            let task = load(&d, &p).unwrap_or_else(|e| panic!("{}: {}", pp.display(), e.render("domain", &d)));
+            assert!(task.problem.rules.iter().any(|r| !r.blocks().is_empty()), "{}", pp.display());
+        }
+        for small in ["s1-0", "s4-0", "probschedule-4-0"] {
+            let pp = dir.join(format!("{small}.pddl"));
+            let Ok(p) = std::fs::read_to_string(&pp) else { continue };
+            let task = load(&d, &p).unwrap();
+            let r = search(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, 120);
+            assert!(r.solved(), "{domain}/{small}: {:?}", r.status);
+            validate(&task.problem, &r.steps).unwrap();
+            if let Some(val) = &val {
+                val_check(val, &dp, &pp, &task.ipc_plan(&r.steps)).unwrap_or_else(|e| panic!("{domain}/{small}: {e}"));
             }
         }
+    }
+    if let Some(dir) = ipc("assembly") {
+        let d = read(&dir.join("domain.pddl"));
+        let p = read(&dir.join("prob01.pddl"));
+        let e = load(&d, &p).expect_err("universal preconditions are not read yet");
+        assert!(e.to_string().contains("universal preconditions"), "{e}");
     }
 }

@@ -425,6 +425,14 @@ impl Rule {
         self.blocks(kind).flat_map(|b| b.body.stmts.iter())
     }
 
+    /// Returns the `forall` blocks, in order.
+    pub fn foralls(&self) -> impl Iterator<Item = &ForallClause> + '_ {
+        self.clauses.iter().filter_map(|c| match c {
+            RuleClause::Forall(f) => Some(f),
+            _ => None,
+        })
+    }
+
     /// Returns every block of `kind` (each `forbid` block is one condition).
     pub fn blocks(&self, kind: BlockKind) -> impl Iterator<Item = &Block> + '_ {
         self.clauses.iter().filter_map(move |c| match c {
@@ -479,8 +487,23 @@ pub enum RuleClause {
     Nonmonic(NonmonicClause),
     /// `cost NUMBER`
     Cost(CostClause),
+    /// `forall { ... }`: a quantified sub-pattern, rewritten for every extension of the match.
+    Forall(ForallClause),
     /// A clause that could not be parsed (already reported).
     Error(Span),
+}
+
+/// `forall { keep { } delete { } add { } forbid { } where ... set ... }`: for every way the
+/// match extends to the block's `keep` and `delete` generators (its `forbid` blocks and `where`
+/// guards respected), the block's deletions, additions and updates happen too.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ForallClause {
+    /// The keyword as written.
+    pub keyword_span: Span,
+    /// The block's clauses in source order (blocks, `where`, `set`).
+    pub clauses: Vec<RuleClause>,
+    /// The keyword and the braces.
+    pub span: Span,
 }
 
 /// Which part of a rule (or problem) a pattern block is.

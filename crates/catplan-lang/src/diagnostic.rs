@@ -153,6 +153,8 @@ pub mod codes {
     pub const CHAINED_COMPARISON: &str = "E0113";
     /// An expression nested more deeply than the parser allows.
     pub const NESTING_TOO_DEEP: &str = "E0114";
+    /// A `cost`, `nonmonic` or `forall` clause inside a `forall` block.
+    pub const NOT_IN_FORALL: &str = "E0115";
 
     /// A schema name that no schema in scope has.
     pub const UNKNOWN_SCHEMA: &str = "E0201";
@@ -248,6 +250,9 @@ pub mod codes {
     pub const INVALID_PATTERN: &str = "E0250";
     /// A rule listed twice in a problem's `rules`.
     pub const RULE_LISTED_TWICE: &str = "E0251";
+    /// A `forall` block whose pattern does not extend its rule's (it merges or drops what the
+    /// rule matches, keeps or adds).
+    pub const BAD_FORALL: &str = "E0252";
 
     /// Every code above with a one-line summary, in order; `docs/diagnostics.md` follows it.
     pub const ALL: &[(&str, &str)] = &[
@@ -271,6 +276,7 @@ pub mod codes {
         (ASSIGN_IN_EXPR, "`=` in an expression"),
         (CHAINED_COMPARISON, "chained comparison"),
         (NESTING_TOO_DEEP, "nesting too deep"),
+        (NOT_IN_FORALL, "clause not allowed in a forall block"),
         (UNKNOWN_SCHEMA, "unknown schema"),
         (UNKNOWN_OBJECT, "unknown object type"),
         (UNKNOWN_ARROW, "unknown morphism or attribute"),
@@ -316,6 +322,7 @@ pub mod codes {
         (FORBID_ALWAYS_MATCHES, "forbid always matches (warning)"),
         (INVALID_PATTERN, "goal breaks the schema"),
         (RULE_LISTED_TWICE, "rule listed twice"),
+        (BAD_FORALL, "forall block does not extend its rule"),
     ];
 }
 

@@ -110,6 +110,7 @@ impl Printer {
             RuleClause::Set(s) => self.line(&format!("set {} = {}", path_term(&s.target), print_expr(&s.value))),
             RuleClause::Nonmonic(n) => self.line(&format!("nonmonic {}", names(&n.names))),
             RuleClause::Cost(c) => self.line(&format!("cost {}", literal(&c.value.value))),
+            RuleClause::Forall(f) => self.braced("forall", |p| f.clauses.iter().for_each(|c| p.rule_clause(c))),
             RuleClause::Error(_) => self.line("# <error>"),
         }
     }

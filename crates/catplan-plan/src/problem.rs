@@ -232,7 +232,9 @@ impl Problem {
         let mut labels = self.goal.pinned_labels();
         labels.extend(self.avoid.iter().flat_map(Goal::pinned_labels));
         if self.named_elements {
-            let deleted = |o: ObId| self.rules.iter().any(|r| r.lhs().n_parts(o) > r.glue().n_parts(o));
+            let deleted = |o: ObId| {
+                self.rules.iter().flat_map(Rule::and_blocks).any(|r| r.lhs().n_parts(o) > r.glue().n_parts(o))
+            };
             let lasting = self.schema.obs().filter(|&o| !deleted(o));
             labels.extend(
                 lasting.flat_map(|o| self.init.parts(o).filter_map(move |p| self.init.label_arc(o, p))).cloned(),

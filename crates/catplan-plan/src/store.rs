@@ -119,8 +119,10 @@ impl StateStore {
     /// isomorphisms of such states, and the isomorphism test stays exact.
     pub fn with_rigid_seed(mut self, init: &CSet, rules: &[Rule]) -> StateStore {
         let s = init.schema();
-        let rigid: Vec<bool> =
-            s.obs().map(|o| s.attrs_of(o).is_empty() && rules.iter().all(|r| untouched(r, o))).collect();
+        let rigid: Vec<bool> = s
+            .obs()
+            .map(|o| s.attrs_of(o).is_empty() && rules.iter().flat_map(Rule::and_blocks).all(|r| untouched(r, o)))
+            .collect();
         self.seed = RigidSeed::new(init, true, &rigid);
         self
     }

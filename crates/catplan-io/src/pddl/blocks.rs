@@ -7,11 +7,11 @@
 
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::forall::NForall;
-use super::lower::{minimal_types, Var};
+use super::lower::Var;
 use super::normalize::{NAtom, NTask, NTerm};
-use super::translate::{add_fact, add_object, prefix_map, Layout};
+use super::translate::{add_fact, add_object, add_object_over, prefix_map, Layout};
 use super::variants::{Proto, MAX_VARIANTS};
-use catplan_core::{CSet, Morphism, ObSet, Part, Rule, UNDEF};
+use catplan_core::{homomorphism_extending, CSet, HomOptions, Morphism, ObId, ObSet, Part, Rule, UNDEF};
 use std::sync::Arc;
 
 /// A block over a rule's variables (`0..n`) and its own terms (`n + k` for `own[k]`).
@@ -22,7 +22,7 @@ pub(crate) struct BlockProto {
     pub(crate) own: Vec<Var>,
     pub(crate) pos: Vec<NAtom<usize>>,
     pub(crate) neg: Vec<NAtom<usize>>,
-    /// Pairs (term, object): the term is not that constant.
+    /// Pairs of terms that must be different objects, the second one of the block's own.
     pub(crate) neq: Vec<(usize, usize)>,
     pub(crate) add: Vec<NAtom<usize>>,
     pub(crate) del: Vec<NAtom<usize>>,
@@ -78,11 +78,8 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
     let (pos, neg, add, del) = (atoms(&f.pos), atoms(&f.neg), atoms(&f.add), atoms(&f.del));
     let mut neq = Vec::new();
     for &(l, r) in &f.neq {
-        let (t, o) = match (l, r) {
-            (NTerm::Obj(o), t) | (t, NTerm::Obj(o)) => (t, o),
-            _ => return Err("inequalities between variables inside `forall` are not supported".into()),
-        };
-        neq.push((term(t), o));
+        let (a, b) = (term(l), term(r));
+        neq.push((a.min(b), a.max(b)));
     }
     let mut choices: Vec<Vec<usize>> = vec![Vec::new()];
     for v in &f.vars {
@@ -110,26 +107,16 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
             .map(|(v, &t)| Var { name: v.name.clone(), types: vec![t], constant: None, span: v.span })
             .collect();
         own.extend(consts.iter().map(|&o| constant(o)));
-        let b = BlockProto { own, pos: pos.clone(), neg: neg.clone(), neq: neq.clone(), add: add.clone(), del: del.clone() };
-        check_neq(task, p, &b)?;
-        out.push(b);
+        out.push(BlockProto {
+            own,
+            pos: pos.clone(),
+            neg: neg.clone(),
+            neq: neq.clone(),
+            add: add.clone(),
+            del: del.clone(),
+        });
     }
     Ok(out)
-}
-
-/// Each inequality's term has an element where its constant's marker points.
-fn check_neq(task: &NTask, p: &Proto, b: &BlockProto) -> Result<(), String> {
-    for &(t, o) in &b.neq {
-        let var = if t < p.cond.vars.len() { &p.cond.vars[t] } else { &b.own[t - p.cond.vars.len()] };
-        let mt = minimal_types(task, &task.objects[o].types)[0];
-        if !task.closure(&var.types)[mt] {
-            return Err(format!(
-                "`(not (= ?{} {}))` inside `forall`: the variable's type is more general than the constant's",
-                var.name, task.objects[o].name
-            ));
-        }
-    }
-    Ok(())
 }
 
 /// Adds the blocks to `rule`, whose variables have the elements `elems` (in its `K`, hence
@@ -154,14 +141,17 @@ pub(crate) fn add_blocks(
 fn add_common(
     task: &NTask,
     layout: &Layout,
-    b: &BlockProto,
+    (b, same): (&BlockProto, Option<(usize, usize)>),
     elems: &[Vec<Part>],
     unit: Part,
     x: &mut CSet,
 ) -> (Vec<Vec<Part>>, Part) {
     let mut all = elems.to_vec();
     for v in &b.own {
-        let e = add_object(task, layout, x, &v.types, None);
+        let e = match same {
+            Some((lo, hi)) if hi == all.len() => add_object_over(task, layout, x, &v.types, &all[lo], None),
+            _ => add_object(task, layout, x, &v.types, None),
+        };
         if let Some(t) = layout.main_type(task, &v.types) {
             x.set_label(layout.type_ob[t].expect("kept"), e[t], Some(Arc::from(v.name.as_str())));
         }
@@ -191,34 +181,63 @@ fn block_rule(
     unit: Part,
     rule: &Rule,
 ) -> (Rule, Morphism, Morphism, Morphism) {
-    let (mut k, mut l, mut r) = (rule.glue().clone(), rule.lhs().clone(), rule.rhs().clone());
-    add_common(task, layout, b, elems, unit, &mut k);
-    let (all, lunit) = add_common(task, layout, b, elems, unit, &mut l);
-    for a in &b.del {
-        add_fact(layout, &mut l, a, &all, lunit);
-    }
-    let (rall, runit) = add_common(task, layout, b, elems, unit, &mut r);
+    let (mut k, mut r) = (rule.glue().clone(), rule.rhs().clone());
+    add_common(task, layout, (b, None), elems, unit, &mut k);
+    let (l, all, lunit) = block_lhs(task, layout, (b, None), elems, unit, rule);
+    let (rall, runit) = add_common(task, layout, (b, None), elems, unit, &mut r);
     for a in &b.add {
         add_fact(layout, &mut r, a, &rall, runit);
     }
     let lb = leg(rule.glue(), &k, rule.l(), rule.lhs(), &l);
     let rb = leg(rule.glue(), &k, rule.r(), rule.rhs(), &r);
     let (el, ek, er) = (prefix_map(rule.lhs(), &l), prefix_map(rule.glue(), &k), prefix_map(rule.rhs(), &r));
-    let mut block = Rule::new(&rule.name, l.clone(), k, r, lb, rb).expect("the translation builds natural, monic spans");
+    let mut block =
+        Rule::new(&rule.name, l.clone(), k, r, lb, rb).expect("the translation builds natural, monic spans");
     block.monic = ObSet::None;
     for a in &b.neg {
         let mut n = l.clone();
         add_fact(layout, &mut n, a, &all, lunit);
         block.add_nac_with_monic(n.clone(), prefix_map(&l, &n), ObSet::None).expect("the inclusion is natural");
     }
-    for &(t, o) in &b.neq {
-        let mut n = l.clone();
-        let (mob, h, mt) = layout.marker[o].expect("constants of blocks have markers");
-        let m = n.add_part(mob);
-        n.set_subpart(m, h, all[t][mt]);
-        block.add_nac_with_monic(n.clone(), prefix_map(&l, &n), ObSet::None).expect("the inclusion is natural");
+    for &(lo, hi) in &b.neq {
+        // The two terms one object: the block's pattern with them identified, if it exists.
+        let (n, nall, _) = block_lhs(task, layout, (b, Some((lo, hi))), elems, unit, rule);
+        let s = l.schema();
+        let fixed: Vec<(ObId, Part, Part)> = s
+            .obs()
+            .flat_map(|o| rule.lhs().parts(o).map(move |x| (o, x, x)))
+            .chain(all.iter().zip(&nall).skip(elems.len()).flat_map(|(e, f)| {
+                layout
+                    .kept_order
+                    .iter()
+                    .filter(|&&t| e[t] != UNDEF)
+                    .map(|&t| (layout.type_ob[t].expect("kept"), e[t], f[t]))
+            }))
+            .collect();
+        let free = HomOptions { monic: ObSet::None, ..Default::default() };
+        if let Some(map) = homomorphism_extending(&l, &n, &free, &fixed) {
+            block.add_nac_with_monic(n, map, ObSet::None).expect("a homomorphism");
+        }
     }
     (block, el, ek, er)
+}
+
+/// The block's `L_b`: the rule's `L`, the common parts, the deleted atoms (with `same`, the
+/// two terms one object); with the elements of every term and the unit element.
+fn block_lhs(
+    task: &NTask,
+    layout: &Layout,
+    (b, same): (&BlockProto, Option<(usize, usize)>),
+    elems: &[Vec<Part>],
+    unit: Part,
+    rule: &Rule,
+) -> (CSet, Vec<Vec<Part>>, Part) {
+    let mut l = rule.lhs().clone();
+    let (all, lunit) = add_common(task, layout, (b, same), elems, unit, &mut l);
+    for a in &b.del {
+        add_fact(layout, &mut l, a, &all, lunit);
+    }
+    (l, all, lunit)
 }
 
 /// A leg `K_b -> X_b` of the block: the rule's leg `K -> X` on the rule's part of `K_b`, and

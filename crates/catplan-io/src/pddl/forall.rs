@@ -20,7 +20,7 @@ pub(crate) struct NForall {
     pub(crate) vars: Vec<NParam>,
     pub(crate) pos: Vec<NAtom<NTerm>>,
     pub(crate) neg: Vec<NAtom<NTerm>>,
-    /// Pairs of terms that must be different objects, one of each a constant.
+    /// Pairs of terms that must be different objects, one of each a variable of the block.
     pub(crate) neq: Vec<(NTerm, NTerm)>,
     pub(crate) add: Vec<NAtom<NTerm>>,
     pub(crate) del: Vec<NAtom<NTerm>>,
@@ -158,7 +158,7 @@ fn collect<'e>(
 }
 
 /// The condition of a conditional effect inside a `forall`: atoms, negated atoms and
-/// inequalities with a constant.
+/// inequalities that name a variable of the block.
 fn literals(
     c: &Ctx<'_>,
     reader: &Reader<'_>,
@@ -167,7 +167,7 @@ fn literals(
     b: &mut NForall,
 ) -> Result<(), PddlError> {
     let refuse = |span: Span| {
-        c.unsupported(span, "conditions of conditional effects other than conjunctions of literals and `(not (= ?v c))`")
+        c.unsupported(span, "conditions of conditional effects other than conjunctions of literals and inequalities")
     };
     match cond {
         Condition::And { parts, .. } => parts.iter().try_for_each(|p| literals(c, reader, p, vars, b)),
@@ -183,12 +183,11 @@ fn literals(
             Condition::Equality { left, right, span } => {
                 let (l, r) = (reader.term(left)?, reader.term(right)?);
                 match (l, r) {
-                    (NTerm::Obj(_), NTerm::Obj(_)) => Err(refuse(*span)),
-                    (_, NTerm::Obj(_)) | (NTerm::Obj(_), _) => {
+                    (NTerm::Own(_), _) | (_, NTerm::Own(_)) => {
                         b.neq.push((l, r));
                         Ok(())
                     }
-                    _ => Err(c.unsupported(*span, "inequalities between variables in conditions inside `forall`")),
+                    _ => Err(c.unsupported(*span, "inequalities inside `forall` that name none of its variables")),
                 }
             }
             _ => Err(refuse(*span)),

@@ -2,10 +2,10 @@
 //! objects with is-a morphisms to their parents, each predicate a unique relation object with
 //! one leg per argument), the initial C-set, the DPO rules and the goal.
 
+use super::blocks::{add_blocks, BlockProto};
 use super::lower::{minimal_types, GoalProto, Nac, Var};
 use super::names::{capitalised, cat_ident, Names};
 use super::normalize::{NAtom, NTask};
-use super::blocks::{add_blocks, BlockProto};
 use super::variants::Proto;
 use catplan_core::{CSet, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, UNDEF};
 use catplan_plan::{Forbid, Goal, Pin, Problem};
@@ -348,7 +348,13 @@ fn kept_parents(task: &NTask, kept: &[bool], t: usize) -> Vec<usize> {
 
 /// Adds the elements of an object (or pattern variable) of the given types: one per kept type
 /// it has, joined by the is-a morphisms; returns the element per type (`UNDEF` elsewhere).
-pub(crate) fn add_object(task: &NTask, layout: &Layout, x: &mut CSet, types: &[usize], label: Option<&str>) -> Vec<Part> {
+pub(crate) fn add_object(
+    task: &NTask,
+    layout: &Layout,
+    x: &mut CSet,
+    types: &[usize],
+    label: Option<&str>,
+) -> Vec<Part> {
     let has = task.closure(types);
     let mut e = vec![UNDEF; task.types.len()];
     for &t in &layout.kept_order {
@@ -373,7 +379,7 @@ pub(crate) fn add_object(task: &NTask, layout: &Layout, x: &mut CSet, types: &[u
 /// Adds the elements of an own term that is the same object as a term whose elements are
 /// `base`: those elements, and a new one (joined to them by the is-a morphisms) for each kept
 /// type it has that they lack.
-fn add_object_over(
+pub(crate) fn add_object_over(
     task: &NTask,
     layout: &Layout,
     x: &mut CSet,

@@ -10,6 +10,7 @@ mod apart;
 mod condition;
 mod context;
 mod expr;
+mod forall;
 mod instance;
 mod invent;
 mod merged;

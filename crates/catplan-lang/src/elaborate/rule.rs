@@ -12,7 +12,7 @@ use super::context::{quoted_list, Cx};
 use super::expr::{self, Env};
 use super::module::{schema_ref, ItemKind, Items, Module, RuleDef, SchemaDef};
 use super::presentation::{induced, part_terms, Block, Built, Rhs, Scope};
-use super::{apart, condition, invent, vacuous};
+use super::{apart, condition, forall, invent, vacuous};
 use crate::ast::{self, BlockKind, LitValue, Stmt};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
@@ -54,8 +54,31 @@ fn blocks(n_forbid: usize) -> Vec<Block> {
     v
 }
 
-/// Elaborates one rule; `None` if anything was reported.
+/// Elaborates one rule with its `forall` blocks; `None` if anything was reported.
 pub(crate) fn elaborate(
+    cx: &mut Cx<'_>,
+    items: &Items<'_>,
+    module: &Module,
+    r: &ast::Rule,
+    problems: &[&ast::Problem],
+) -> Option<RuleDef> {
+    if r.foralls().next().is_none() {
+        return elaborate_one(cx, items, module, r, problems);
+    }
+    let base = forall::base(r);
+    let mut def = elaborate_one(cx, items, module, &base, problems)?;
+    let mut ok = true;
+    for f in r.foralls() {
+        match elaborate_one(cx, items, module, &forall::extended(&base, f), problems) {
+            Some(block) => ok &= forall::attach(cx, &mut def.rule, block.rule, f),
+            None => ok = false,
+        }
+    }
+    ok.then_some(def)
+}
+
+/// Elaborates one rule without `forall` blocks; `None` if anything was reported.
+fn elaborate_one(
     cx: &mut Cx<'_>,
     items: &Items<'_>,
     module: &Module,

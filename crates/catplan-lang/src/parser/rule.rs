@@ -1,13 +1,19 @@
 //! Parsing `rule NAME [: Schema] { ... }` and its clauses.
 
 use super::{ListStyle, PResult, Parser, Sep};
-use crate::ast::{Block, BlockKind, CostClause, LitValue, NonmonicClause, Rule, RuleClause, SetClause, WhereClause};
+use crate::ast::{
+    Block, BlockKind, CostClause, ForallClause, LitValue, NonmonicClause, Rule, RuleClause, SetClause, WhereClause,
+};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
 use crate::token::TokenKind;
 
 /// The keywords that start a rule clause.
-pub(crate) const RULE_KEYWORDS: [&str; 8] = ["keep", "delete", "add", "forbid", "where", "set", "nonmonic", "cost"];
+pub(crate) const RULE_KEYWORDS: [&str; 9] =
+    ["keep", "delete", "add", "forbid", "where", "set", "nonmonic", "cost", "forall"];
+
+/// The keywords that start a clause of a `forall` block.
+const FORALL_KEYWORDS: [&str; 6] = ["keep", "delete", "add", "forbid", "where", "set"];
 
 impl Parser {
     pub(crate) fn rule(&mut self) -> PResult<Rule> {
@@ -35,8 +41,39 @@ impl Parser {
             "set" => self.set_clause().map(RuleClause::Set),
             "nonmonic" => self.nonmonic_clause().map(RuleClause::Nonmonic),
             "cost" => self.cost_clause().map(RuleClause::Cost),
+            "forall" => self.forall_clause().map(RuleClause::Forall),
             _ => Err(self.unknown_keyword(codes::UNKNOWN_RULE_CLAUSE, "rule clause", &RULE_KEYWORDS)),
         }
+    }
+
+    /// `forall { ... }`: pattern blocks, `where` and `set` (no `cost`, `nonmonic` or nested
+    /// `forall`: E0115).
+    fn forall_clause(&mut self) -> PResult<ForallClause> {
+        let keyword_span = self.bump().span;
+        let style = ListStyle { sep: Sep::Free, closers: &[], keywords: &RULE_KEYWORDS };
+        let (clauses, _) = self.braced(style, Parser::forall_part, |s| Some(RuleClause::Error(s)))?;
+        Ok(ForallClause { keyword_span, clauses, span: self.span_from(keyword_span) })
+    }
+
+    fn forall_part(&mut self) -> PResult<RuleClause> {
+        let word = match &self.peek().kind {
+            TokenKind::Ident(w) => w.clone(),
+            _ => String::new(),
+        };
+        if !FORALL_KEYWORDS.contains(&word.as_str()) && RULE_KEYWORDS.contains(&word.as_str()) {
+            let d = Diagnostic::error(
+                codes::NOT_IN_FORALL,
+                format!("`{word}` cannot be part of a `forall` block"),
+                self.peek().span,
+                "not allowed here",
+            )
+            .with_help("a `forall` block holds `keep`, `delete`, `add`, `forbid`, `where` and `set`; `cost` and `nonmonic` belong to the rule");
+            return Err(self.report(d));
+        }
+        if word.is_empty() || !FORALL_KEYWORDS.contains(&word.as_str()) {
+            return Err(self.unknown_keyword(codes::UNKNOWN_RULE_CLAUSE, "forall clause", &FORALL_KEYWORDS));
+        }
+        self.rule_clause()
     }
 
     /// Parses `keyword { body }` for a pattern block; `closers` end a block missing its `}`.

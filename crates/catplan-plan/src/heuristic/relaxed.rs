@@ -203,6 +203,9 @@ pub(crate) struct Relaxation {
     action_index: Vec<FactTable<u32>>,
     /// Per rule: the facts its relaxed applications create, by the facts of the glue's image.
     creations: Vec<FactTable<Box<[u32]>>>,
+    /// Per rule of the problem, the relaxed rule of its first `forall` block (its conditional
+    /// effects follow the problem's rules, [`view`]).
+    first_block: Vec<usize>,
     parts: Vec<RuleParts>,
     offsets: Vec<Vec<usize>>,
     init_facts: FactCols,
@@ -482,10 +485,15 @@ impl Relaxation {
     /// without.
     pub(crate) fn build(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<Relaxation, RelaxError> {
         let pinned_away = pin_forbids(&problem.goal);
+        let first_block = view::first_blocks(&problem.rules);
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
         let succ = &Successors::new(&problem.rules);
-        let build = |negation, cap| Self::build_with(problem, init, succ, negation, cap, &pinned_away, deadline);
+        let build = |negation, cap| {
+            let mut r = Self::build_with(problem, init, succ, negation, cap, &pinned_away, deadline)?;
+            r.first_block = first_block.clone();
+            Ok(r)
+        };
         let plain = build(false, MAX_ACTIONS)?;
         if !problem.rules.iter().any(|r| !forbidden_facts(r).is_empty()) {
             return Ok(plain);
@@ -724,6 +732,7 @@ impl Relaxation {
             slots,
             action_index,
             creations,
+            first_block: Vec::new(),
             parts,
             offsets,
             init_facts,
@@ -790,17 +799,35 @@ impl Relaxation {
             out[o.idx()] = Arc::new(col);
         }
         let fact = |o: ObId, x: Part| parent[o.idx()][images[self.offsets[rule][o.idx()] + x as usize] as usize];
+        self.record_creations(&mut out, rule, &|o, x| fact(o, x), &rw.rhs_images);
+        // Each copy of a `forall` block creates what its conditional effect's action does.
+        for c in &rw.copies {
+            let at = |o: ObId, x: Part| parent[o.idx()][c.ext.at(o, x) as usize];
+            self.record_creations(&mut out, self.first_block[rule] + c.block, &at, &c.rhs_images);
+        }
+        out
+    }
+
+    /// Gives the parts that relaxed rule `rule` creates at a match (`fact` the fact of each
+    /// `L` part's image) the facts its action creates, where they have none yet;
+    /// `rhs_images` are the parts of the result its `R` parts became.
+    fn record_creations(
+        &self,
+        out: &mut FactCols,
+        rule: usize,
+        fact: &dyn Fn(ObId, Part) -> u32,
+        rhs_images: &[Vec<Part>],
+    ) {
         let kkey: SmallVec<[u32; 16]> = self.parts[rule].glue_in_l.iter().map(|&(o, x)| fact(o, x)).collect();
         if let Some(add) = self.creations[rule].get(kkey.as_slice()) {
             for (&(o, p, _), &f) in self.parts[rule].added.iter().zip(add.iter()) {
-                let y = rw.rhs_images[o.idx()][p as usize];
+                let y = rhs_images[o.idx()][p as usize];
                 let col = Arc::make_mut(&mut out[o.idx()]);
-                if col[y as usize] == UNKNOWN_FACT {
+                if y != UNDEF && col[y as usize] == UNKNOWN_FACT {
                     col[y as usize] = f;
                 }
             }
         }
-        out
     }
 
     /// Whether some negative condition is part of the relaxation ([`negation`]).

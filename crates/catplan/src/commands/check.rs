@@ -119,6 +119,9 @@ fn summaries(loaded: &Loaded) -> Vec<(Json, String)> {
                 if !d.rule.updates.is_empty() {
                     t.push_str(&format!("; {} set", d.rule.updates.len()));
                 }
+                if !d.rule.blocks().is_empty() {
+                    t.push_str(&format!("; {} forall", d.rule.blocks().len()));
+                }
                 t.push_str(&format!("; cost {}", d.rule.cost));
                 (Some(d.schema.clone()), t)
             }

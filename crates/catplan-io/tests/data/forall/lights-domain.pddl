@@ -1,5 +1,5 @@
 (define (domain lights)
-  (:requirements :adl :typing)
+  (:requirements :adl :typing :conditional-effects :universal-preconditions)
   (:types lamp room)
   (:predicates (on ?l - lamp) (in ?l - lamp ?r - room) (dark ?r - room) (broken ?l - lamp))
   (:action flip-room
@@ -9,7 +9,9 @@
                  (forall (?l - lamp) (when (and (in ?l ?r) (not (broken ?l))) (on ?l)))))
   (:action all-off
     :parameters ()
+    :precondition (and)
     :effect (forall (?l - lamp) (not (on ?l))))
   (:action darken
     :parameters (?r - room)
+    :precondition (not (dark ?r))
     :effect (dark ?r)))

@@ -82,6 +82,19 @@ fn conditional_effects(rules: &[Rule]) -> Option<Vec<Rule>> {
     Some(bases.chain(blocks).collect())
 }
 
+/// Per rule, the index in the view of its first block's rule ([`conditional_effects`]).
+pub(in crate::heuristic) fn first_blocks(rules: &[Rule]) -> Vec<usize> {
+    let mut next = rules.len();
+    rules
+        .iter()
+        .map(|r| {
+            let at = next;
+            next += r.blocks().len();
+            at
+        })
+        .collect()
+}
+
 /// `problem` with other rules (each rule beyond the problem's prints in the default order).
 fn with_rules(problem: &Problem, rules: Vec<Rule>) -> Problem {
     Problem { generator_order: generator_orders(problem, rules.len()), rules, ..problem.clone() }
