@@ -23,6 +23,7 @@ use crate::unionfind::UnionFind;
 use crate::value::Value;
 use rustc_hash::FxHashMap;
 use std::ops::ControlFlow;
+use std::sync::Arc;
 
 /// A quantified sub-pattern of a rule (`forall { ... }`): for every way the match extends to
 /// the block's larger precondition, the block's deletions and additions happen too.
@@ -150,7 +151,7 @@ pub(crate) fn rewrite(
     if exts.is_empty() {
         return crate::dpo::apply(rule, x, m);
     }
-    let copies: Vec<Copy<'_>> = exts.iter().map(|(b, e)| Copy { block: blocks[*b].block, ext: e }).collect();
+    let copies: Vec<Copy<'_>> = exts.iter().map(|(b, e)| Copy { index: *b, block: blocks[*b].block, ext: e }).collect();
     let star = Amalgam::build(rule, &copies, &x, m)?;
     let mut out = star.rule.rewrite_owned(x, &star.at)?;
     out.copies = exts
@@ -164,6 +165,8 @@ pub(crate) fn rewrite(
 
 /// One copy of a block in the amalgamated rule: the block and its extension `L_b -> X`.
 struct Copy<'a> {
+    /// The block's index in the rule.
+    index: usize,
     block: &'a ForallBlock,
     ext: &'a Morphism,
 }
@@ -528,7 +531,9 @@ impl<'a> Sides<'a> {
         for o in s.obs() {
             r.add_parts(o, self.n[o.idx()]);
         }
-        let set = |rr: &Rule, map: &[Vec<Part>], r: &mut CSet| -> Result<(), RewriteError> {
+        // A copy's created parts are named after the block's generators and the copy's number
+        // among the copies of its block (`s[2]`), so that no two share a name.
+        let set = |rr: &Rule, map: &[Vec<Part>], copy: Option<usize>, r: &mut CSet| -> Result<(), RewriteError> {
             for o in s.obs() {
                 for p in rr.rhs().parts(o).filter(|&p| map[o.idx()][p as usize] != UNDEF) {
                     let q = map[o.idx()][p as usize];
@@ -545,17 +550,23 @@ impl<'a> Sides<'a> {
                         }
                         r.set_subpart(q, h, t);
                     }
-                    match rr.rhs().label_arc(o, p) {
-                        Some(label) if q >= self.n_classes[o.idx()] => r.set_label(o, q, Some(label.clone())),
+                    match (rr.rhs().label_arc(o, p), copy) {
+                        (Some(label), None) if q >= self.n_classes[o.idx()] => r.set_label(o, q, Some(label.clone())),
+                        (Some(label), Some(k)) if q >= self.n_classes[o.idx()] => {
+                            r.set_label(o, q, Some(Arc::from(format!("{label}[{k}]"))))
+                        }
                         _ => {}
                     }
                 }
             }
             Ok(())
         };
-        set(rule, base_r, &mut r)?;
+        set(rule, base_r, None, &mut r)?;
+        let mut numbers: FxHashMap<usize, usize> = FxHashMap::default();
         for (c, map) in copies.iter().zip(copy_r) {
-            set(&c.block.rule, map, &mut r)?;
+            let k = numbers.entry(c.index).or_insert(0);
+            *k += 1;
+            set(&c.block.rule, map, Some(*k), &mut r)?;
         }
         Ok(r)
     }
