@@ -140,3 +140,29 @@ fn ipc_forall_domains_import_and_their_plans_are_valid() {
         assert!(e.to_string().contains("universal preconditions"), "{e}");
     }
 }
+
+/// `to_cat` writes the `forall` blocks: the `.cat` file reads back with its blocks and plans
+/// the same optimal cost as the import.
+#[test]
+fn imported_cat_files_keep_the_forall_blocks() {
+    let (dp, pp) = (data("lights-domain.pddl"), data("lights-p1.pddl"));
+    let mut cases = vec![(read(&dp), read(&pp), 4.0)];
+    if let Some(dir) = ipc("miconic-simpleadl") {
+        cases.push((read(&dir.join("domain.pddl")), read(&dir.join("s4-0.pddl")), 12.0));
+    }
+    if let Some(dir) = ipc("schedule") {
+        cases.push((read(&dir.join("domain.pddl")), read(&dir.join("probschedule-4-0.pddl")), 5.0));
+    }
+    for (d, p, cost) in cases {
+        let task = load(&d, &p).unwrap();
+        let text = catplan_io::pddl::to_cat(&task);
+        let loaded = catplan_lang::load_source("imported.cat", &text);
+        let shown = catplan_lang::render_all(&loaded.sources, &loaded.diagnostics);
+        assert!(loaded.diagnostics.is_empty(), "{shown}\n{text}");
+        let back = catplan_lang::to_plan_problem(&loaded.module, &loaded.module.problems[0]).unwrap();
+        let blocks = |p: &catplan_plan::Problem| p.rules.iter().map(|r| r.blocks().len()).sum::<usize>();
+        assert_eq!(blocks(&back), blocks(&task.problem), "{text}");
+        let r = plan(&back, &SearchConfig::new(Algorithm::Astar, HeuristicKind::HMax)).unwrap();
+        assert_eq!(r.cost, Some(cost), "{text}");
+    }
+}

@@ -23,6 +23,7 @@
 //! ([`super::LoadOptions::identify_objects`], the default), so the file's search stores the
 //! same states as the PDDL's.
 
+use super::blocks::BlockProto;
 use super::lower::{free_nac, identifications, nac_of, Compat, Cond, Nac, Var};
 use super::names::{cat_ident, Names};
 use super::normalize::NAtom;
@@ -449,10 +450,86 @@ impl Writer<'_> {
             self.line(1, "}");
         }
         self.rule_forbids(&p.cond, &vars, &mut names, unit.as_deref());
+        for b in &r.blocks {
+            self.forall(b, &vars, &mut names, unit.as_deref());
+        }
         self.matching(r);
         let cost = if p.cost.fract() == 0.0 { format!("{}", p.cost as i64) } else { format!("{}", p.cost) };
         self.line(1, &format!("cost {cost}"));
         self.line(0, "}");
+    }
+
+    /// A `forall` block: its own variables and constants (with markers) and kept condition
+    /// facts, its deleted and added facts, a `forbid` per negated atom and per inequality with
+    /// a constant.
+    fn forall(&mut self, b: &BlockProto, vars: &[Gens], names: &mut Names, unit: Option<&str>) {
+        let layout = &self.t.layout;
+        let schema = self.t.problem.schema.clone();
+        self.line(1, "forall {");
+        self.line(2, "keep {");
+        let mut all = vars.to_vec();
+        for v in &b.own {
+            let g = self.new_gens(v, names);
+            self.declare(3, &g);
+            if let Some(c) = v.constant {
+                let (mob, h, mt) = layout.marker[c].expect("constants of blocks have markers");
+                let m = names.fresh(&format!("is_{}", g.bottoms[0].0));
+                let line = format!("{m} : {} {{ {} = {} }}", schema.ob_name(mob), self.hom(h), g.path(self, mt));
+                self.line(3, &line);
+            }
+            all.push(g);
+        }
+        let own_unit = match (unit, layout.unit) {
+            (None, Some(uob)) if b.atoms().any(|a| a.args.is_empty()) => {
+                let u = names.fresh("unit");
+                self.line(3, &format!("{u} : {}", schema.ob_name(uob)));
+                Some(u)
+            }
+            _ => None,
+        };
+        let unit = unit.or(own_unit.as_deref());
+        let kept: Vec<&NAtom<usize>> = b.pos.iter().filter(|a| !b.del.contains(a)).collect();
+        for l in self.facts(&kept, &all, names, unit) {
+            self.line(3, &l);
+        }
+        self.line(2, "}");
+        for (what, list) in [("delete", &b.del), ("add", &b.add)] {
+            if list.is_empty() {
+                continue;
+            }
+            self.line(2, &format!("{what} {{"));
+            let atoms: Vec<&NAtom<usize>> = list.iter().collect();
+            for l in self.facts(&atoms, &all, names, unit) {
+                self.line(3, &l);
+            }
+            self.line(2, "}");
+        }
+        for a in &b.neg {
+            let l = self.facts(&[a], &all, names, unit);
+            self.line(2, &format!("forbid {{ {} }}", l[0]));
+        }
+        let n = vars.len();
+        let constant_of = |t: usize| if t < n { None } else { b.own[t - n].constant };
+        for &(lo, hi) in &b.neq {
+            let (term, c) = match (constant_of(lo), constant_of(hi)) {
+                (_, Some(c)) => (lo, c),
+                (Some(c), None) => (hi, c),
+                (None, None) => {
+                    self.line(2, "# note: an inequality between two variables of this block is not written (the import checks it)");
+                    continue;
+                }
+            };
+            let (mob, h, mt) = layout.marker[c].expect("constants of blocks have markers");
+            let m = names.fresh("is");
+            let line = format!(
+                "forbid {{ {m} : {} {{ {} = {} }} }}",
+                schema.ob_name(mob),
+                self.hom(h),
+                all[term].path(self, mt)
+            );
+            self.line(2, &line);
+        }
+        self.line(1, "}");
     }
 
     /// The `keep` block: the variables (with the markers of constants) and the kept facts.

@@ -87,6 +87,8 @@ pub(crate) struct RuleInfo {
     pub(crate) name: String,
     /// Per variable, its generator name in the rule.
     pub(crate) gens: Vec<String>,
+    /// Its `forall` blocks.
+    pub(crate) blocks: Vec<BlockProto>,
 }
 
 /// The translated task.
@@ -299,7 +301,7 @@ pub(crate) fn translate(
         }
         let gens: Vec<String> = proto.cond.vars.iter().map(|v| gen_names.fresh(&cat_ident(&v.name))).collect();
         rules.push(build_rule(task, &layout, &schema, (&proto, &blocks), &name, &gens));
-        infos.push(RuleInfo { proto, name, gens });
+        infos.push(RuleInfo { proto, name, gens, blocks });
     }
 
     // The goal: its objects (pinned to their labels) and atoms; each negative atom a
