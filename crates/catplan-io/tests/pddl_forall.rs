@@ -166,3 +166,32 @@ fn imported_cat_files_keep_the_forall_blocks() {
         assert_eq!(r.cost, Some(cost), "{text}");
     }
 }
+
+/// The ground form's conditional effects (Fast Downward's semantics) do what the amalgamated
+/// rewrite on C-sets does: breadth-first search expands the same states and finds the same
+/// optimal cost on both, and the ground form is used.
+#[test]
+fn the_ground_form_with_conditional_effects_agrees_with_c_sets() {
+    let (dp, pp) = (data("lights-domain.pddl"), data("lights-p1.pddl"));
+    let mut cases = vec![(read(&dp), read(&pp))];
+    if let Some(dir) = ipc("miconic-simpleadl") {
+        cases.push((read(&dir.join("domain.pddl")), read(&dir.join("s4-0.pddl"))));
+    }
+    if let Some(dir) = ipc("schedule") {
+        cases.push((read(&dir.join("domain.pddl")), read(&dir.join("probschedule-4-0.pddl"))));
+    }
+    for (d, p) in cases {
+        let task = load(&d, &p).unwrap();
+        assert_eq!(catplan_plan::ground::obstacle(&task.problem), None);
+        let run = |ground: bool| {
+            let mut c = SearchConfig::new(Algorithm::Bfs, HeuristicKind::Blind);
+            c.ground = ground;
+            plan(&task.problem, &c).unwrap()
+        };
+        let (g, c) = (run(true), run(false));
+        assert_eq!(g.cost, c.cost);
+        assert!(g.cost.is_some());
+        assert_eq!(g.stats.expanded, c.stats.expanded);
+        validate(&task.problem, &g.steps).unwrap();
+    }
+}

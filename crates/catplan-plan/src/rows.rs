@@ -8,6 +8,12 @@ pub(crate) struct Rows {
     pub(crate) items: Vec<u32>,
 }
 
+impl Default for Rows {
+    fn default() -> Rows {
+        Rows::new()
+    }
+}
+
 impl Rows {
     /// No rows.
     pub(crate) fn new() -> Rows {

@@ -77,11 +77,17 @@ impl GroundTask {
     /// values fails to compute (then `out` is garbage).
     pub(crate) fn apply(&self, state: &[u64], a: usize, out: &mut [u64], pool: &mut Pool) -> bool {
         out.copy_from_slice(state);
-        for &f in self.del.row(a) {
-            clear_bit(out, f);
-        }
-        for &f in self.add.row(a) {
-            set_bit(out, f);
+        if self.conditional.is_empty() {
+            for &f in self.del.row(a) {
+                clear_bit(out, f);
+            }
+            for &f in self.add.row(a) {
+                set_bit(out, f);
+            }
+        } else {
+            let (mut del, mut add) = (self.del.row(a).to_vec(), self.add.row(a).to_vec());
+            self.conditional.fire(state, a, &|sets| self.forbids(state, sets), &mut del, &mut add);
+            super::conditional::write(out, &del, &add);
         }
         match self.values.actions.get(a).and_then(Option::as_ref) {
             Some(ops) => self.values.write(state, pool, ops, out),

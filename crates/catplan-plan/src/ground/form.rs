@@ -49,8 +49,8 @@ pub(super) fn rule_obstacle(rule: &Rule, legs: &[Option<Vec<HomId>>]) -> Option<
         .any(|o| rule.lhs().n_parts(o) != rule.glue().n_parts(o) || rule.rhs().n_parts(o) != rule.glue().n_parts(o));
     if frame_changes {
         Some("a rule creates or deletes elements other than facts")
-    } else if !rule.blocks().is_empty() {
-        Some("a rule has forall blocks")
+    } else if let Some(why) = rule.blocks().iter().find_map(|b| rule_obstacle(b.rule(), legs)) {
+        Some(why)
     } else if !rule.updates.is_empty() {
         Some("a rule has attribute updates")
     } else if !rule.r().is_monic() {

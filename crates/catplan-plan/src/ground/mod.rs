@@ -42,6 +42,7 @@
 //! are those of the general search.
 
 mod apply;
+mod conditional;
 mod form;
 mod frame;
 mod reach;
@@ -63,6 +64,7 @@ use crate::replay::keep_labels;
 use crate::rows::Rows;
 use crate::successor::Successors;
 use catplan_core::{CSet, CompiledRule, HomId, ObId, Part, Rule};
+use conditional::{Conditional, Growth};
 use form::fact_legs;
 use frame::{changing_attrs, frame_problem};
 use reach::{creations, facts_of, reach, RawAction, Universe};
@@ -134,6 +136,8 @@ pub(crate) struct GroundTask {
     /// The values that change: a state's slots after its fact bits, and what actions, goal
     /// instances and avoided instances ask of them.
     pub(crate) values: ValueLayer,
+    /// The actions' conditional effects (their rules' `forall` blocks).
+    pub(crate) conditional: Conditional,
 }
 
 impl GroundTask {
@@ -149,10 +153,17 @@ impl GroundTask {
         let rule_values = rule_values.ok_or("a rule updates an element it creates")?;
         let mut uni = Universe::new(finit, legs.clone());
         let n_init = uni.n_facts;
-        let succ = Successors::new(&fp.rules);
-        let compiled: Vec<CompiledRule<'_>> = fp.rules.iter().map(Rule::compile).collect();
+        let growth = Growth::new(&fp.rules)?;
+        if !growth.block_of.is_empty() && changing.contains(&true) {
+            return Err("a rule with forall blocks where rules change attribute values");
+        }
+        let succ = Successors::new(&growth.rules);
+        let compiled: Vec<CompiledRule<'_>> = growth.rules.iter().map(Rule::compile).collect();
         let mut clock = Clock::new(deadline);
-        let mut raw = reach(&mut uni, &succ, &compiled, &creations(&fp.rules, &legs), &mut clock)?;
+        let mut raw = reach(&mut uni, &succ, &compiled, &creations(&growth.rules, &legs), &mut clock)?;
+        let n_rules = fp.rules.len() as u32;
+        let effects = conditional::effects(&growth, &succ, &uni, &raw[..]);
+        raw.retain(|a| a.rule < n_rules);
         if changing.contains(&true) {
             // Rule by rule, each in the order its matches were found, as a state's matches
             // come: searches with value slots take applicable actions in this order.
@@ -160,7 +171,10 @@ impl GroundTask {
         }
         // Fluent numbers; static facts (true initially, never deleted) get none.
         let mut fluent = vec![u32::MAX; uni.n_facts];
-        raw.iter().flat_map(|a| &a.del).for_each(|&f| fluent[f as usize] = 0);
+        raw.iter()
+            .flat_map(|a| &a.del)
+            .chain(effects.iter().flat_map(|e| &e.del))
+            .for_each(|&f| fluent[f as usize] = 0);
         let mut n_fluents = 0u32;
         for (f, slot) in fluent.iter_mut().enumerate() {
             if f >= n_init || *slot == 0 {
@@ -192,6 +206,7 @@ impl GroundTask {
             fluent_parts: parts_where(true),
             static_parts: parts_where(false),
             values,
+            conditional: Conditional::default(),
         };
         for &f in fluent.iter().take(n_init).filter(|&&f| f != u32::MAX) {
             set_bit(&mut task.init, f);
@@ -205,6 +220,10 @@ impl GroundTask {
         };
         let grounding = Grounding { problem: fp, uni: &uni, init, fluents: &fluents };
         task.add_actions(&grounding, &succ, &compiled, raw, &rule_values)?;
+        if !effects.is_empty() {
+            let action_of = (0..task.n_actions()).map(|a| ((task.rule_of[a], task.images[a].clone()), a)).collect();
+            task.conditional = Conditional::new(effects, task.n_actions(), &action_of, &fluents, &mut task.forbidden);
+        }
         task.ground_goal(&grounding, problem);
         task.ground_avoid(&grounding, problem);
         task.index_pivots();

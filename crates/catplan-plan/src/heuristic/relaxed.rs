@@ -467,7 +467,7 @@ pub(super) fn tops(x: &CSet) -> Vec<(ObId, Part)> {
 }
 
 /// The relaxed version of a rule: keep all of `L`, add what `R` adds (`L +_K R`).
-fn relaxed_rule(rule: &Rule) -> Result<(Rule, Morphism), RelaxError> {
+pub(crate) fn relaxed_rule(rule: &Rule) -> Result<(Rule, Morphism), RelaxError> {
     let err = |e: String| RelaxError::Rewrite { rule: rule.name.clone(), err: e };
     let po = pushout(rule.glue(), rule.lhs(), rule.rhs(), rule.l(), rule.r()).map_err(|e| err(e.to_string()))?;
     let (leg_l, leg_r) = (po.legs[0].clone(), po.legs[1].clone());
