@@ -217,7 +217,7 @@ fn unsupported_constructs_are_refused_at_their_place() {
     let cases = [
         ("(:action a :parameters (?x) :effect (when (p ?x) (when (q ?x) (q ?x))))", "nested conditional effects (`when` inside `when`)", (3, 52)),
         ("(:action a :parameters (?x) :effect (when (or (p ?x) (q ?x)) (q ?x)))", "conditions of conditional effects other than conjunctions of literals", (3, 45)),
-        ("(:action a :parameters (?x) :effect (forall (?y) (q ?y)))", "universally quantified effects (`forall`)", (3, 39)),
+        ("(:action a :parameters (?x) :effect (when (q ?x) (forall (?y) (q ?y))))", "universally quantified effects (`forall`)", (3, 52)),
         ("(:action a :parameters (?x) :precondition (or (p ?x) (q ?x)) :effect (q ?x))", "disjunctive preconditions (`or`)", (3, 45)),
         ("(:action a :parameters (?x) :precondition (forall (?y) (p ?y)) :effect (q ?x))", "universal preconditions (`forall`)", (3, 45)),
         ("(:action a :parameters (?x) :precondition (imply (p ?x) (q ?x)) :effect (q ?x))", "implications in preconditions (`imply`)", (3, 45)),

@@ -83,6 +83,12 @@ pub fn export(problem: &Problem, domain_name: &str, problem_name: &str) -> Resul
         if !rule.r().is_monic() {
             return Err(refuse(format!("rule `{}` merges elements, which PDDL cannot say", rule.name)));
         }
+        if !rule.blocks().is_empty() {
+            return Err(refuse(format!(
+                "rule `{}` has `forall` blocks, which the export does not write yet",
+                rule.name
+            )));
+        }
         for o in s.obs().filter(|&o| !r.relation[o.idx()]) {
             let deletes = rule.lhs().parts(o).any(|x| !rule.is_kept(o, x));
             let creates = rule.rhs().n_parts(o) > rule.glue().n_parts(o);
