@@ -217,7 +217,7 @@ fn unsupported_constructs_are_refused_at_their_place() {
     let cases = [
         ("(:action a :parameters (?x) :effect (when (p ?x) (when (q ?x) (q ?x))))", "nested conditional effects (`when` inside `when`)", (3, 52)),
         ("(:action a :parameters (?x) :effect (when (or (p ?x) (q ?x)) (q ?x)))", "conditions of conditional effects other than conjunctions of literals", (3, 45)),
-        ("(:action a :parameters (?x) :effect (forall (?y) (q ?y)))", "universally quantified effects (`forall`)", (3, 39)),
+        ("(:action a :parameters (?x) :effect (when (q ?x) (forall (?y) (q ?y))))", "universally quantified effects (`forall`)", (3, 52)),
         ("(:action a :parameters (?x) :precondition (forall (?y) (p ?y)) :effect (q ?x))", "universal conditions (`forall`, or a negated `exists`) in the precondition of `a` whose body, negated, needs a negative literal (a negative condition inside a negative condition)", (3, 45)),
         ("(:action a :parameters (?x) :precondition (not (exists (?y) (and (p ?y) (not (q ?y))))) :effect (q ?x))", "nested negations (`not` inside a negated `and` or `exists`, other than `(not (= ...))`)", (3, 75)),
         ("(:action a :parameters (?x) :precondition (not (exists (?y) (forall (?z) (p ?z)))) :effect (q ?x))", "universal conditions (`forall`, or a negated `exists`) in the precondition of `a` whose body, negated, needs a negative literal (a negative condition inside a negative condition)", (3, 63)),

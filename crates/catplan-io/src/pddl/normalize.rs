@@ -111,6 +111,8 @@ pub(crate) struct NAction {
     pub(crate) del: Vec<NAtom<NTerm>>,
     /// Its conditional effects, `(when c e)`.
     pub(crate) when: Vec<NWhen>,
+    /// Its universally quantified effects, `(forall (?v ...) e)`, as blocks.
+    pub(crate) forall: Vec<super::forall::NForall>,
     /// The constant `(increase (total-cost) N)` of its effect; without one, 1, or 0 under
     /// `(:metric minimize (total-cost))` where some action has costs; 0 with `cost_fn`.
     pub(crate) cost: f64,
@@ -367,9 +369,12 @@ fn read_action(
         r.read(&d)?;
         conds.push(r.cond);
     }
-    let reader = Reader::action(decls, dc, a.name.original(), n_constants, params);
-    let (mut add, mut del, mut cost, mut when) = (Vec::new(), Vec::new(), None, Vec::new());
-    if let Some(e) = &a.effect {
+    let mut reader = Reader::action(decls, dc, a.name.original(), n_constants, params);
+    let (mut add, mut del, mut cost, mut when, mut forall) = (Vec::new(), Vec::new(), None, Vec::new(), Vec::new());
+    // The effect without its `forall`s lives as long as the costs read from it.
+    let split = a.effect.as_ref().map(super::forall::split);
+    if let Some((e, foralls)) = &split {
+        forall = super::forall::read_all(dc, &mut reader, foralls)?;
         let (mut effs, mut whens) = (Vec::new(), Vec::new());
         flatten_effect(dc, e, &mut effs, &mut cost, Some(&mut whens))?;
         (add, del) = effect_atoms(&reader, &effs)?;
@@ -403,6 +408,7 @@ fn read_action(
                 add: add.clone(),
                 del: del.clone(),
                 when: when.clone(),
+                forall: forall.clone(),
                 cost: cost.unwrap_or(1.0),
                 cost_fn,
                 span: a.span,

@@ -11,6 +11,7 @@ mod condition;
 mod context;
 mod cost;
 mod expr;
+mod forall;
 mod instance;
 mod invent;
 mod merged;

@@ -73,7 +73,10 @@ impl Engine<'_, '_> {
         let mut out: Vec<(usize, Box<[Part]>)> = Vec::new();
         let mut seen: FxHashSet<(usize, Box<[Part]>)> = FxHashSet::default();
         for a in actions {
-            let Some((rule, shape, key)) = self.heuristic.binding_of(a) else { continue };
+            // (Actions of `forall` blocks, relaxed as rules of their own, are no rule's match.)
+            let Some((rule, shape, key)) = self.heuristic.binding_of(a).filter(|b| b.0 < self.problem.rules.len()) else {
+                continue;
+            };
             let Some(initial) = key.iter().map(|f| holder.get(f).copied()).collect::<Option<Vec<Part>>>() else {
                 continue;
             };

@@ -119,6 +119,9 @@ fn summaries(loaded: &Loaded) -> Vec<(Json, String)> {
                 if !d.rule.updates.is_empty() {
                     t.push_str(&format!("; {} set", d.rule.updates.len()));
                 }
+                if !d.rule.blocks().is_empty() {
+                    t.push_str(&format!("; {} forall", d.rule.blocks().len()));
+                }
                 match d.cost_span.and_then(|s| loaded.sources.snippet(s)) {
                     Some(e) => t.push_str(&format!("; cost {e}")),
                     None => t.push_str(&format!("; cost {}", d.rule.cost)),
