@@ -13,7 +13,7 @@ use super::expr::{self, Env};
 use super::module::{schema_ref, ItemKind, Items, Module, RuleDef, SchemaDef};
 use super::presentation::{induced, part_terms, Block, Built, Rhs, Scope};
 use super::{apart, condition, cost, forall, invent, vacuous};
-use crate::ast::{self, BlockKind, LitValue, Stmt};
+use crate::ast::{self, BlockKind, Stmt};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;
 use crate::suggest::did_you_mean;

@@ -2,7 +2,7 @@
 
 use super::{ListStyle, PResult, Parser, Sep};
 use crate::ast::{
-    Block, BlockKind, CostClause, ForallClause, LitValue, NonmonicClause, Rule, RuleClause, SetClause, WhereClause,
+    Block, BlockKind, CostClause, ForallClause, NonmonicClause, Rule, RuleClause, SetClause, WhereClause,
 };
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::Span;

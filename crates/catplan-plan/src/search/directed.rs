@@ -74,7 +74,8 @@ impl Engine<'_, '_> {
         let mut seen: FxHashSet<(usize, Box<[Part]>)> = FxHashSet::default();
         for a in actions {
             // (Actions of `forall` blocks, relaxed as rules of their own, are no rule's match.)
-            let Some((rule, shape, key)) = self.heuristic.binding_of(a).filter(|b| b.0 < self.problem.rules.len()) else {
+            let Some((rule, shape, key)) = self.heuristic.binding_of(a).filter(|b| b.0 < self.problem.rules.len())
+            else {
                 continue;
             };
             let Some(initial) = key.iter().map(|f| holder.get(f).copied()).collect::<Option<Vec<Part>>>() else {
