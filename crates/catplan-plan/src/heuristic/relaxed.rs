@@ -473,6 +473,7 @@ fn splits_of(
     relevance: &[Vec<Binding>],
     init: &CSet,
     probes: &[Option<Probe>],
+    from: f64,
 ) -> Vec<Option<SplitGrounding>> {
     let s = &problem.schema;
     let mut fluent = vec![false; s.n_obs()];
@@ -494,7 +495,7 @@ fn splits_of(
             .iter()
             .map(|&(o, x)| bindings.iter().all(|b| b.iter().any(|&(bo, bx, _)| (bo, bx) == (o, x))))
             .collect();
-        let Some(sp) = split(rule, rp, &bound, &fluent, &sizes) else {
+        let Some(sp) = split(rule, rp, (&bound, &fluent, &sizes), from) else {
             out.push(None);
             continue;
         };
@@ -598,9 +599,10 @@ impl Relaxation {
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
         let succ = &Successors::new(&problem.rules);
-        let build = |negation, cap| {
+        let build = |negation: bool, cap| {
             // Split rules keep no whole matches, which negated facts read: only plain relaxations split.
-            let mut r = Self::build_with(problem, init, succ, negation, !negation, cap, &pinned_away, deadline)?;
+            let split_from = (!negation).then_some(split::WORTH_SPLITTING);
+            let mut r = Self::build_with(problem, init, succ, negation, split_from, cap, &pinned_away, deadline)?;
             r.first_block = first_block.clone();
             Ok(r)
         };
@@ -617,7 +619,7 @@ impl Relaxation {
     }
 
     /// Builds the universe, with the negated facts of [`negation`] if `negation` (and the
-    /// goal relevance of their absences), with rules split where it pays if `allow_split`
+    /// goal relevance of their absences), with rules split where it pays from `split_from` estimated matches on
     /// ([`split`]), and at most `max_actions` ground actions.
     #[allow(clippy::too_many_arguments)]
     fn build_with(
@@ -625,7 +627,7 @@ impl Relaxation {
         init: &CSet,
         succ: &Successors<'_>,
         negation: bool,
-        allow_split: bool,
+        split_from: Option<f64>,
         max_actions: usize,
         pinned_away: &[PinForbid],
         deadline: Option<Instant>,
@@ -692,7 +694,10 @@ impl Relaxation {
         // Goal relevance: only matches that agree with one of a rule's relevant bindings are
         // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
         let relevance = relevant_bindings(problem, &parts, &u);
-        let mut splits = if allow_split { splits_of(problem, &mut parts, &relevance, &u, &probes) } else { Vec::new() };
+        let mut splits = match split_from {
+            Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, from),
+            None => Vec::new(),
+        };
         for (ri, rule) in problem.rules.iter().enumerate() {
             let identity: Vec<Part> = parts[ri].flat.iter().map(|&(_, x)| x).collect();
             plans.push(bound_plans(rule.lhs(), &parts[ri].flat, &identity, &relevance[ri]));

@@ -54,8 +54,13 @@ pub(crate) struct Split {
 }
 
 /// A split pays when the matches of the whole precondition are estimated at this many times
-/// those of its bags together.
+/// those of its bags together...
 const GAIN: f64 = 4.0;
+
+/// ... and at this many at least (the relaxation's cap on ground actions): below it the whole
+/// rule is grounded as before, since a split relaxation's relaxed plans choose other achievers
+/// (Taskography's lazy GBFS expanded 3,123 states instead of 699 with its rules split).
+pub(crate) const WORTH_SPLITTING: f64 = super::MAX_ACTIONS as f64;
 
 /// An atom of the elimination: the flat indices it holds, and whether it is a top of `L` or
 /// the auxiliary fact of a bag.
@@ -114,7 +119,13 @@ impl Shape<'_> {
 /// relevant binding fixes, `fluent` the object types some rule creates or deletes, `sizes` the
 /// number of initial parts per type. Only rules whose created parts are all merged into
 /// duplicates by a `unique` on kept parts (`probe`), and that keep no negated facts, are split.
-pub(crate) fn split(rule: &Rule, parts: &RuleParts, bound: &[bool], fluent: &[bool], sizes: &[f64]) -> Option<Split> {
+/// Rules whose whole precondition is estimated at fewer than `from` matches are not split.
+pub(crate) fn split(
+    rule: &Rule,
+    parts: &RuleParts,
+    (bound, fluent, sizes): (&[bool], &[bool], &[f64]),
+    from: f64,
+) -> Option<Split> {
     let l = rule.lhs();
     let s = l.schema();
     let flat = &parts.flat;
@@ -181,7 +192,7 @@ pub(crate) fn split(rule: &Rule, parts: &RuleParts, bound: &[bool], fluent: &[bo
     let whole = shape.cost(&vec![true; n], bound, fluent, sizes);
     let split_cost: f64 = bags.iter().map(|(bag, _, _)| shape.cost(bag, bound, fluent, sizes)).sum::<f64>()
         + shape.cost(&head, bound, fluent, sizes);
-    if whole < GAIN * split_cost {
+    if whole < GAIN * split_cost || whole < from {
         return None;
     }
     let head_bag = union(atoms.iter().map(|a| &a.scope).chain([&head]), n);
@@ -475,7 +486,9 @@ mod tests {
     fn relaxation(p: &Problem, split: bool) -> Relaxation {
         let init = crate::replay::keep_labels(&p.init, &p.identifying_labels());
         let succ = Successors::new(&p.rules);
-        Relaxation::build_with(p, &init, &succ, false, split, MAX_ACTIONS, &[], None).unwrap()
+        // (Every rule whose split pays is split, however small the problem.)
+        let from = split.then_some(0.0);
+        Relaxation::build_with(p, &init, &succ, false, from, MAX_ACTIONS, &[], None).unwrap()
     }
 
     #[test]
