@@ -17,21 +17,23 @@ fn keep_vertex(g: &Arc<Schema>) -> Rule {
 /// (`v` is vertex 0 everywhere).
 fn reverse_out_edges(g: &Arc<Schema>) -> Rule {
     let mut rule = keep_vertex(g);
-    let lb = graph(g, 2, &[(0, 1)]);
-    let kb = graph(g, 2, &[]);
-    let rb = graph(g, 2, &[(1, 0)]);
-    let block = Rule::new(
-        "block",
-        lb.clone(),
-        kb.clone(),
-        rb.clone(),
-        gmap(&kb, &lb, &[0, 1], &[]),
-        gmap(&kb, &rb, &[0, 1], &[]),
-    )
-    .unwrap();
-    let v = graph(g, 1, &[]);
-    rule.add_forall(block, gmap(&v, &lb, &[0], &[]), gmap(&v, &kb, &[0], &[]), gmap(&v, &rb, &[0], &[])).unwrap();
+    attach_at_vertex_0(&mut rule, reverse_block(g));
     rule
+}
+
+/// The block rule "delete the edge `0 -> 1`, add `1 -> 0`".
+fn reverse_block(g: &Arc<Schema>) -> Rule {
+    let (lb, kb, rb) = (graph(g, 2, &[(0, 1)]), graph(g, 2, &[]), graph(g, 2, &[(1, 0)]));
+    let (l, r) = (gmap(&kb, &lb, &[0, 1], &[]), gmap(&kb, &rb, &[0, 1], &[]));
+    Rule::new("block", lb, kb, rb, l, r).unwrap()
+}
+
+/// Adds `block` to a rule over one vertex `v`, which is the block's vertex 0.
+fn attach_at_vertex_0(rule: &mut Rule, block: Rule) {
+    let v = rule.lhs().clone();
+    let (l, k, r) =
+        (gmap(&v, block.lhs(), &[0], &[]), gmap(&v, block.glue(), &[0], &[]), gmap(&v, block.rhs(), &[0], &[]));
+    rule.add_forall(block, l, k, r).unwrap();
 }
 
 fn at_vertex(rule: &Rule, x: &CSet, v: u32) -> Match {
@@ -134,22 +136,11 @@ fn a_block_nac_filters_extensions() {
     // Reverse the out-edges of v except those to a vertex with a loop.
     let g = graph_schema();
     let mut rule = keep_vertex(&g);
-    let lb = graph(&g, 2, &[(0, 1)]);
-    let kb = graph(&g, 2, &[]);
-    let rb = graph(&g, 2, &[(1, 0)]);
-    let mut block = Rule::new(
-        "block",
-        lb.clone(),
-        kb.clone(),
-        rb.clone(),
-        gmap(&kb, &lb, &[0, 1], &[]),
-        gmap(&kb, &rb, &[0, 1], &[]),
-    )
-    .unwrap();
+    let mut block = reverse_block(&g);
     let n = graph(&g, 2, &[(0, 1), (1, 1)]);
+    let lb = block.lhs().clone();
     block.add_nac(n.clone(), gmap(&lb, &n, &[0, 1], &[0])).unwrap();
-    let v = graph(&g, 1, &[]);
-    rule.add_forall(block, gmap(&v, &lb, &[0], &[]), gmap(&v, &kb, &[0], &[]), gmap(&v, &rb, &[0], &[])).unwrap();
+    attach_at_vertex_0(&mut rule, block);
     let x = graph(&g, 3, &[(0, 1), (0, 2), (2, 2)]);
     let out = rule.rewrite(&x, &at_vertex(&rule, &x, 0)).unwrap();
     assert!(is_isomorphic(&out.state, &graph(&g, 3, &[(1, 0), (0, 2), (2, 2)]), false));

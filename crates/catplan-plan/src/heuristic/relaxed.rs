@@ -173,6 +173,13 @@ pub(super) struct RuleParts {
     ckey: Vec<usize>,
 }
 
+impl RuleParts {
+    /// The `L` parts whose facts key what an application creates (`ckey` of `glue_in_l`).
+    fn creation_key(&self) -> impl Iterator<Item = (ObId, Part)> + '_ {
+        self.ckey.iter().map(|&i| self.glue_in_l[i])
+    }
+}
+
 /// A search with some precondition parts bound, and the images to run it from.
 type BoundPlan = (Vec<(ObId, Part)>, SearchPlan, Vec<Vec<Part>>);
 
@@ -757,7 +764,7 @@ impl Relaxation {
                         continue;
                     }
                     kkey.clear();
-                    let ckey = parts[ri].ckey.iter().map(|&i| parts[ri].glue_in_l[i]);
+                    let ckey = parts[ri].creation_key();
                     kkey.extend(ckey.map(|(o, x)| fact_of(&gid, ri, images, o, x, &offsets)));
                     if !creations[ri].contains_key(kkey.as_slice()) {
                         let added = &parts[ri].added;
@@ -955,7 +962,7 @@ impl Relaxation {
         rhs_images: &[Vec<Part>],
     ) {
         let rp = &self.parts[rule];
-        let kkey: SmallVec<[u32; 16]> = rp.ckey.iter().map(|&i| rp.glue_in_l[i]).map(|(o, x)| fact(o, x)).collect();
+        let kkey: SmallVec<[u32; 16]> = rp.creation_key().map(|(o, x)| fact(o, x)).collect();
         if let Some(add) = self.creations[rule].get(kkey.as_slice()) {
             for (&(o, p, _), &f) in self.parts[rule].added.iter().zip(add.iter()) {
                 let y = rhs_images[o.idx()][p as usize];

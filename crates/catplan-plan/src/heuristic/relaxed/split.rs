@@ -322,9 +322,7 @@ impl SplitGrounding {
                 needs.dedup();
                 let (cost, adds): (f64, Box<[u32]>) = if is_head {
                     let ckey: Box<[u32]> = rp
-                        .ckey
-                        .iter()
-                        .map(|&c| rp.glue_in_l[c])
+                        .creation_key()
                         .map(|(o, x)| out.gid[o.idx()][images[offsets[o.idx()] + x as usize] as usize])
                         .collect();
                     if !made.contains_key(&ckey) {
