@@ -3,7 +3,7 @@
 //! same colour. The planner uses both to identify states that differ only in anonymous ids.
 
 use crate::cset::{CSet, Part};
-use crate::hom::{HomOptions, SearchPlan};
+use crate::hom::{Candidates, HomOptions, SearchPlan};
 use crate::morphism::Morphism;
 use crate::schema::ObId;
 use crate::value::Value;
@@ -42,27 +42,32 @@ fn hash_own(h: &mut FxHasher, x: &CSet, o: ObId, p: Part, labels: bool) {
 /// (variables all look alike), then repeatedly mix in the colours of each part's images and
 /// preimages, until the partition stops splitting.
 pub fn colours(x: &CSet, labels: bool) -> Colours {
-    refine(x, labels, None, None)
-}
-
-/// Colour refinement started from the stable colours of a part of the world no rule changes
-/// (a [`RigidSeed`]): the rooms and doors of a building need not be refined again in every
-/// state, so a few rounds settle what the changing facts add.
-pub fn colours_seeded(x: &CSet, labels: bool, seed: &RigidSeed) -> Colours {
-    refine(x, labels, None, Some(seed))
+    refine(x, labels, None)
 }
 
 /// The stable colours of the parts of some object types, refined among those types only.
 /// Where no rule creates, deletes, merges or changes parts of these types (and their
 /// morphisms stay among them), every reachable state holds them as the initial state does, and
 /// any isomorphism of two such states restricts to an automorphism of them: their colours are
-/// then invariant and may seed the refinement of every state ([`colours_seeded`]).
+/// then invariant, and only the other parts need colouring in each state ([`moving_colours`]).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct RigidSeed {
     /// Per object type, its parts' colours (empty for the types not in the seed).
     col: Colours,
     rigid: Vec<bool>,
+    /// Per rigid type, its parts by colour: where an isomorphism may send each.
+    classes: Vec<FxHashMap<u64, Vec<Part>>>,
+    /// Every automorphism of the rigid part but the identity, where there are at most
+    /// [`MAX_SYMMETRIES`] (a grid mirrored along its diagonal has one); `None` where more.
+    symmetries: Option<Vec<PartMap>>,
 }
+
+/// Per object type, where each part goes (empty for the types a map leaves out).
+pub type PartMap = Vec<Vec<Part>>;
+
+/// The most automorphisms of a world's rigid part kept to test states by: past this many, the
+/// backtracking search tells mirror-image states apart.
+pub const MAX_SYMMETRIES: usize = 16;
 
 impl RigidSeed {
     /// Refines the parts of the `rigid` types of `x` among themselves (`None` if no type is
@@ -73,40 +78,144 @@ impl RigidSeed {
         if !closed || !rigid.contains(&true) {
             return None;
         }
-        let mut col = refine(x, labels, Some(rigid), None);
-        for o in s.obs().filter(|o| !rigid[o.idx()]) {
-            col[o.idx()].clear();
-        }
-        Some(RigidSeed { col, rigid: rigid.to_vec() })
+        let col = refine(x, labels, Some(rigid));
+        let classes: Vec<_> = col.iter().map(|c| by_colour(c.iter().copied())).collect();
+        let symmetries = rigid_symmetries(x, labels, rigid, &col, &classes);
+        Some(RigidSeed { col, rigid: rigid.to_vec(), classes, symmetries })
+    }
+
+    /// Every automorphism of the rigid part but the identity (`None` where there are more
+    /// than [`MAX_SYMMETRIES`]). An isomorphism of two states restricts to one of these or
+    /// to the identity.
+    pub fn symmetries(&self) -> Option<&[PartMap]> {
+        self.symmetries.as_deref()
+    }
+
+    /// Whether no rule changes the parts of a type (the seed colours them).
+    pub fn is_rigid(&self, o: ObId) -> bool {
+        self.rigid[o.idx()]
     }
 }
 
-/// Rounds of a seeded refinement. The colours after a fixed number of rounds are as invariant
-/// as the stable ones (only coarser); the seed already tells the unchanging parts apart as
-/// far as their own structure can, so a few rounds carry the changing facts to them (a fact on
-/// a box on a cart in a room is four morphisms away from the room), where refining to the end
-/// would take one round per step of the building's diameter in every state.
-const SEEDED_ROUNDS: usize = 4;
-
-/// Refinement over the types `only` allows (all if `None`), the seed's types starting from
-/// the seed's colours (then for at most [`SEEDED_ROUNDS`] rounds).
-fn refine(x: &CSet, labels: bool, only: Option<&[bool]>, seed: Option<&RigidSeed>) -> Colours {
+/// The automorphisms of the rigid types' parts of `x` (with their labels and morphisms among
+/// them) but the identity, if there are at most [`MAX_SYMMETRIES`]; searched among parts of
+/// equal stable colour `col` (parts by colour: `classes`).
+fn rigid_symmetries(
+    x: &CSet,
+    labels: bool,
+    rigid: &[bool],
+    col: &Colours,
+    classes: &[FxHashMap<u64, Vec<Part>>],
+) -> Option<Vec<PartMap>> {
     let s = x.schema();
-    let inside = |o: ObId| only.is_none_or(|k| k[o.idx()]);
-    let own = |o: ObId, p: Part| {
-        hash_of(|h| {
-            hash_own(h, x, o, p, labels);
-            if let Some(sd) = seed.filter(|sd| sd.rigid[o.idx()]) {
-                sd.col[o.idx()][p as usize].hash(h);
+    let mut sub = CSet::new(s.clone());
+    for o in s.obs().filter(|o| rigid[o.idx()]) {
+        sub.add_parts(o, x.n_parts(o));
+        for p in x.parts(o) {
+            sub.set_label(o, p, x.label_arc(o, p).cloned());
+        }
+    }
+    for h in s.homs().filter(|&h| rigid[s.hom(h).dom.idx()]) {
+        for p in x.parts(s.hom(h).dom) {
+            sub.set_subpart(p, h, x.subpart(p, h));
+        }
+    }
+    let cands = |o: ObId, p: Part| classes[o.idx()].get(&col[o.idx()][p as usize]).map(|v| v.as_slice());
+    let mut all = Vec::new();
+    search_isomorphisms(&sub, &sub, labels, MAX_SYMMETRIES + 2, &cands, &mut all);
+    if all.len() > MAX_SYMMETRIES + 1 {
+        return None;
+    }
+    let moves = |m: &Morphism| s.obs().any(|o| m.component(o).iter().enumerate().any(|(p, &q)| p as Part != q));
+    let restrict = |m: &Morphism| -> PartMap {
+        s.obs().map(|o| if rigid[o.idx()] { m.component(o).to_vec() } else { Vec::new() }).collect()
+    };
+    Some(all.iter().filter(|m| moves(m)).map(restrict).collect())
+}
+
+/// Parts by colour, from a colour column.
+fn by_colour(col: impl Iterator<Item = u64>) -> FxHashMap<u64, Vec<Part>> {
+    let mut m: FxHashMap<u64, Vec<Part>> = FxHashMap::default();
+    for (p, c) in col.enumerate() {
+        m.entry(c).or_default().push(p as Part);
+    }
+    m
+}
+
+/// Rounds of the refinement of the changing parts ([`moving_colours`]). The colours after a
+/// fixed number of rounds are as invariant as the stable ones (only coarser; the exact test
+/// decides), and a few rounds carry what a fact says to the facts about it.
+const MOVING_ROUNDS: usize = 4;
+
+/// Colours of the parts of the types a [`RigidSeed`] leaves out (what rules change), refined
+/// among themselves from their own data, the colours of what they point to (rigid parts with
+/// the seed's colours) and of the changing parts pointing at them. The rigid types' columns are
+/// left empty: their colours are the seed's in every state. Invariant under the isomorphisms
+/// of states reached from the seed's world, and it costs the changing part of the world only:
+/// a robot moving through 4,000 doors colours the robot and where it is, not the doors.
+pub fn moving_colours(x: &CSet, labels: bool, seed: &RigidSeed) -> Colours {
+    let s = x.schema();
+    let moving = |o: ObId| !seed.rigid[o.idx()];
+    let mut col: Colours = s
+        .obs()
+        .map(|o| {
+            let own = |p| hash_of(|h| hash_own(h, x, o, p, labels));
+            if moving(o) {
+                x.parts(o).map(own).collect()
+            } else {
+                Vec::new()
             }
         })
-    };
+        .collect();
+    let mut classes = count_classes(&col);
+    let mut inc: Vec<u64> = Vec::new();
+    for _ in 0..MOVING_ROUNDS {
+        let next: Colours = s
+            .obs()
+            .map(|o| {
+                if !moving(o) {
+                    return Vec::new();
+                }
+                x.parts(o)
+                    .map(|p| {
+                        hash_of(|h| {
+                            col[o.idx()][p as usize].hash(h);
+                            for &hm in s.homs_out(o) {
+                                let (c, q) = (s.hom(hm).codom, x.subpart(p, hm) as usize);
+                                if moving(c) { col[c.idx()][q] } else { seed.col[c.idx()][q] }.hash(h);
+                            }
+                            for &hm in s.homs_in(o) {
+                                let d = s.hom(hm).dom;
+                                inc.clear();
+                                inc.extend(x.incident(p, hm).iter().map(|&z| col[d.idx()][z as usize]));
+                                inc.sort_unstable();
+                                inc.hash(h);
+                            }
+                        })
+                    })
+                    .collect()
+            })
+            .collect();
+        let n = count_classes(&next);
+        col = next;
+        if n == classes {
+            break;
+        }
+        classes = n;
+    }
+    col
+}
+
+/// Refinement over the types `only` allows (all if `None`), to the end.
+fn refine(x: &CSet, labels: bool, only: Option<&[bool]>) -> Colours {
+    let s = x.schema();
+    let inside = |o: ObId| only.is_none_or(|k| k[o.idx()]);
+    let own = |o: ObId, p: Part| hash_of(|h| hash_own(h, x, o, p, labels));
     let mut col: Colours =
         s.obs().map(|o| if inside(o) { x.parts(o).map(|p| own(o, p)).collect() } else { Vec::new() }).collect();
     let mut classes = count_classes(&col);
     let mut inc: Vec<u64> = Vec::new();
-    let rounds = if seed.is_some() { SEEDED_ROUNDS } else { x.size().max(1) };
-    for _ in 0..rounds {
+    for _ in 0..x.size().max(1) {
         let next: Colours = s
             .obs()
             .map(|o| {
@@ -271,48 +380,66 @@ pub fn invariant_hash_of(x: &CSet, col: &Colours) -> u64 {
 /// Returns every isomorphism `a -> b` (label-preserving if `labels`), searching only among
 /// parts of equal colour; stops after `limit`.
 pub fn isomorphisms(a: &CSet, b: &CSet, labels: bool, limit: usize) -> Vec<Morphism> {
-    isomorphisms_with(a, b, labels, limit, None)
-}
-
-/// An isomorphism `a -> b` of two states that hold the seed's parts as the seed was made from
-/// (see [`RigidSeed`]), searching among parts of equal seeded colour.
-pub fn isomorphism_seeded(a: &CSet, b: &CSet, labels: bool, seed: &RigidSeed) -> Option<Morphism> {
-    isomorphisms_with(a, b, labels, 1, Some(seed)).into_iter().next()
-}
-
-fn isomorphisms_with(a: &CSet, b: &CSet, labels: bool, limit: usize, seed: Option<&RigidSeed>) -> Vec<Morphism> {
     let mut out = Vec::new();
-    let s = a.schema();
-    // Different sizes need no colour refinement (whose rounds grow with long paths).
-    let sizes_differ = s.obs().any(|o| a.n_parts(o) != b.n_parts(o));
-    if sizes_differ || s.attrtypes().any(|t| a.n_vars(t) != b.n_vars(t)) {
+    if !same_sizes(a, b) {
+        // Different sizes need no colour refinement (whose rounds grow with long paths).
         return out;
     }
-    let (ca, cb) = (refine(a, labels, None, seed), refine(b, labels, None, seed));
-    for o in s.obs() {
-        let mut x = ca[o.idx()].clone();
-        let mut y = cb[o.idx()].clone();
+    let (ca, cb) = (refine(a, labels, None), refine(b, labels, None));
+    if !same_colour_counts(&ca, &cb) {
+        return out;
+    }
+    let classes: Vec<_> = cb.iter().map(|c| by_colour(c.iter().copied())).collect();
+    let cands = |o: ObId, p: Part| classes[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
+    search_isomorphisms(a, b, labels, limit, &cands, &mut out);
+    out
+}
+
+/// An isomorphism `a -> b` of two states reached from the seed's world, searching among parts
+/// of equal colour: the seed's for its rigid types, `ca` and `cb` ([`moving_colours`] of `a`
+/// and `b`) for the others.
+pub fn isomorphism_around_seed(
+    a: &CSet,
+    b: &CSet,
+    labels: bool,
+    seed: &RigidSeed,
+    ca: &Colours,
+    cb: &Colours,
+) -> Option<Morphism> {
+    if !same_sizes(a, b) || !same_colour_counts(ca, cb) {
+        return None;
+    }
+    let moving: Vec<_> = cb.iter().map(|c| by_colour(c.iter().copied())).collect();
+    let cands = |o: ObId, p: Part| {
+        let (classes, col) = if seed.rigid[o.idx()] { (&seed.classes, &seed.col) } else { (&moving, ca) };
+        classes[o.idx()].get(&col[o.idx()][p as usize]).map(|v| v.as_slice())
+    };
+    let mut out = Vec::new();
+    search_isomorphisms(a, b, labels, 1, &cands, &mut out);
+    out.pop()
+}
+
+/// Whether two C-sets have as many parts of every type and variables of every attribute type.
+fn same_sizes(a: &CSet, b: &CSet) -> bool {
+    let s = a.schema();
+    s.obs().all(|o| a.n_parts(o) == b.n_parts(o)) && s.attrtypes().all(|t| a.n_vars(t) == b.n_vars(t))
+}
+
+/// Whether two colourings hold each colour equally often, type by type.
+fn same_colour_counts(ca: &Colours, cb: &Colours) -> bool {
+    ca.iter().zip(cb).all(|(x, y)| {
+        let (mut x, mut y) = (x.clone(), y.clone());
         x.sort_unstable();
         y.sort_unstable();
-        if x != y {
-            return out;
-        }
-    }
-    // Candidate lists: the parts of b of each colour, sorted.
-    let by_colour: Vec<FxHashMap<u64, Vec<Part>>> = s
-        .obs()
-        .map(|o| {
-            let mut m: FxHashMap<u64, Vec<Part>> = FxHashMap::default();
-            for p in b.parts(o) {
-                m.entry(cb[o.idx()][p as usize]).or_default().push(p);
-            }
-            m
-        })
-        .collect();
-    let cands = |o: ObId, p: Part| by_colour[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
+        x == y
+    })
+}
+
+/// Up to `limit` isomorphisms `a -> b` sending each part among its `cands`, into `out`.
+fn search_isomorphisms(a: &CSet, b: &CSet, labels: bool, limit: usize, cands: Candidates<'_>, out: &mut Vec<Morphism>) {
     let opts = HomOptions { labels, ..HomOptions::iso() };
     let plan = SearchPlan::compile(a, &opts, &[]);
-    let _ = plan.run(b, &[], Some(&cands), &mut |m| {
+    let _ = plan.run(b, &[], Some(cands), &mut |m| {
         out.push(m.to_morphism());
         if out.len() >= limit {
             ControlFlow::Break(())
@@ -320,7 +447,6 @@ fn isomorphisms_with(a: &CSet, b: &CSet, labels: bool, limit: usize, seed: Optio
             ControlFlow::Continue(())
         }
     });
-    out
 }
 
 /// Returns an isomorphism `a -> b`, if they are isomorphic.

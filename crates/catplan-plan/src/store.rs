@@ -11,7 +11,7 @@
 //! types the step touched ([`TypeColours::update`]), so storing a successor costs what the step
 //! changed rather than the size of the world.
 
-use catplan_core::iso::{colours, colours_seeded, invariant_hash_of, FlatColours, RigidSeed, TypeColours};
+use catplan_core::iso::{colours, invariant_hash_of, moving_colours, Colours, FlatColours, RigidSeed, TypeColours};
 use catplan_core::{CSet, ObId, Part, Rule};
 use rustc_hash::{FxHashMap, FxHasher};
 
@@ -77,8 +77,8 @@ pub struct StateStore {
     counters: StoreCounters,
     /// The running total of [`StateStore::approx_bytes`].
     bytes: usize,
-    /// The stable colours of the types no rule changes, seeding the refinement of states whose
-    /// keys are not discrete ([`StateStore::with_rigid_seed`]).
+    /// The stable colours of the types no rule changes: states whose keys are not discrete
+    /// colour only the other types ([`StateStore::with_rigid_seed`]).
     seed: Option<RigidSeed>,
     /// Buffers reused by every insertion.
     scratch: Scratch,
@@ -87,8 +87,10 @@ pub struct StateStore {
 /// Buffers for colouring and comparing states, kept between insertions.
 #[derive(Clone, Debug, Default)]
 struct Scratch {
-    /// The new state's refined colours, where its keys are not discrete.
+    /// The new state's refined colours, where its keys are not discrete and there is no seed.
     cx: FlatColours,
+    /// The new state's colours of the types the seed leaves out, where there is a seed.
+    moving: Colours,
     pairs: Vec<(u64, Part)>,
     /// The candidate bijection, parts numbered type by type.
     perm: Vec<Part>,
@@ -111,12 +113,13 @@ impl StateStore {
         }
     }
 
-    /// Seeds the colour refinement of every state from the stable colours, in `init`, of the
-    /// object types that none of `rules` creates, deletes, merges or changes (types without
-    /// attributes whose morphisms stay among such types): the rooms and doors a robot moves
-    /// through are refined once, not in every state. Every state stored must then be reached
-    /// from `init` by these rules. Verdicts do not change: the seed is invariant under the
-    /// isomorphisms of such states, and the isomorphism test stays exact.
+    /// Colours, once, the object types of `init` that none of `rules` creates, deletes, merges
+    /// or changes (types without attributes whose morphisms stay among such types), by their
+    /// stable colours: where a state's keys are not discrete, only the other types are coloured
+    /// and the isomorphism test tries the identity on the rigid ones first, so the rooms and
+    /// doors a robot moves through cost nothing per state. Every state stored must then be
+    /// reached from `init` by these rules. Verdicts do not change: the seed is invariant under
+    /// the isomorphisms of such states, and the isomorphism test stays exact.
     pub fn with_rigid_seed(mut self, init: &CSet, rules: &[Rule]) -> StateStore {
         let s = init.schema();
         let rigid: Vec<bool> = s
@@ -200,7 +203,10 @@ impl StateStore {
             let ky = self.keys[id as usize].as_ref();
             let verdict = match (kx.filter(|k| k.is_discrete()), ky.filter(|k| k.is_discrete())) {
                 (Some(kx), Some(ky)) => compare::keyed(x, kx, y, ky, &mut self.scratch),
-                (None, None) => compare::refined(x, y, self.seed.as_ref(), &mut self.scratch),
+                (None, None) => match &self.seed {
+                    Some(seed) => compare::around_seed(x, y, seed, &mut self.scratch),
+                    None => compare::refined(x, y, &mut self.scratch),
+                },
                 _ => Verdict::Different { fast: true },
             };
             match verdict {
@@ -229,10 +235,11 @@ impl StateStore {
         if let Some(k) = keys.as_ref().filter(|k| k.is_discrete()) {
             return (k.hash(x), keys);
         }
-        let nested = match &self.seed {
-            Some(seed) => colours_seeded(x, true, seed),
-            None => colours(x, true),
-        };
+        if let Some(seed) = &self.seed {
+            self.scratch.moving = moving_colours(x, true, seed);
+            return (invariant_hash_of(x, &self.scratch.moving), keys);
+        }
+        let nested = colours(x, true);
         self.scratch.cx.set_from(&nested);
         (invariant_hash_of(x, &nested), keys)
     }
@@ -262,7 +269,7 @@ pub fn same_tables(a: &CSet, b: &CSet) -> bool {
         return false;
     }
     let s = a.schema();
-    s.obs().all(|o| a.parts(o).all(|p| a.label(o, p) == b.label(o, p)))
+    s.obs().all(|o| a.shares_labels(b, o) || a.parts(o).all(|p| a.label(o, p) == b.label(o, p)))
 }
 
 /// A hash of the tables as stored (ids matter).

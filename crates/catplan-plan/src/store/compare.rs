@@ -4,7 +4,8 @@
 //! columns are not compared again, so the test costs what the states' histories changed.
 
 use super::{same_tables, Scratch};
-use catplan_core::iso::{colours, colours_seeded, isomorphism_seeded, RigidSeed, TypeColours};
+use catplan_core::iso::Colours;
+use catplan_core::iso::{colours, isomorphism_around_seed, moving_colours, RigidSeed, TypeColours};
 use catplan_core::{CSet, ObId, Part, Value};
 use rustc_hash::FxHashMap;
 
@@ -20,6 +21,9 @@ pub(super) enum Verdict {
 struct Candidate<'a> {
     start: Vec<Option<usize>>,
     perm: &'a [Part],
+    /// The types the candidate maps by an automorphism of the world's rigid part: their labels
+    /// and the morphisms among them hold without a check.
+    symmetric: Option<&'a RigidSeed>,
 }
 
 impl Candidate<'_> {
@@ -32,6 +36,9 @@ impl Candidate<'_> {
     fn identity(&self, o: ObId) -> bool {
         self.start[o.idx()].is_none()
     }
+    fn by_symmetry(&self, o: ObId) -> bool {
+        self.symmetric.is_some_and(|sd| sd.is_rigid(o))
+    }
 }
 
 /// Whether `x` and `y`, both with discrete key colours `kx` and `ky`, are isomorphic
@@ -39,7 +46,7 @@ impl Candidate<'_> {
 pub(super) fn keyed(x: &CSet, kx: &TypeColours, y: &CSet, ky: &TypeColours, sc: &mut Scratch) -> Verdict {
     let s = x.schema();
     let different = Verdict::Different { fast: true };
-    if s.obs().any(|o| x.n_parts(o) != y.n_parts(o)) || s.attrtypes().any(|t| x.n_vars(t) != y.n_vars(t)) {
+    if !comparable(x, y) {
         return different;
     }
     let mut start = vec![None; s.n_obs()];
@@ -53,7 +60,7 @@ pub(super) fn keyed(x: &CSet, kx: &TypeColours, y: &CSet, ky: &TypeColours, sc: 
             return different;
         }
     }
-    let cand = Candidate { start, perm: &sc.perm };
+    let cand = Candidate { start, perm: &sc.perm, symmetric: None };
     if !is_isomorphism(x, y, &cand, &mut sc.hit) {
         return different;
     }
@@ -76,21 +83,89 @@ fn push_by_colour(cx: &[u64], cy: &[u64], sc: &mut Scratch) -> bool {
     true
 }
 
-/// Whether `x` (its refined colours in `sc.cx`, seeded by `seed` if any) and `y` are
-/// isomorphic respecting labels.
-pub(super) fn refined(x: &CSet, y: &CSet, seed: Option<&RigidSeed>, sc: &mut Scratch) -> Verdict {
+/// Whether `x` (its colours of the types `seed` leaves out in `sc.moving`) and `y`, both
+/// reached from the seed's world, are isomorphic respecting labels: first the identity on the
+/// rigid types with the bijection the other colours give (where they are discrete), which
+/// decides every state the search reached twice by the same moves, then each symmetry of the
+/// rigid part (a state and its mirror image); the backtracking search among parts of equal
+/// colour only where the rigid part has too many symmetries or the other colours are not
+/// discrete.
+pub(super) fn around_seed(x: &CSet, y: &CSet, seed: &RigidSeed, sc: &mut Scratch) -> Verdict {
+    if !comparable(x, y) {
+        return Verdict::Different { fast: true };
+    }
+    let cy = moving_colours(y, true, seed);
+    let cx = std::mem::take(&mut sc.moving);
+    let verdict = fixing_rigid(x, &cx, y, &cy, seed, sc).unwrap_or_else(|| {
+        if same_tables(x, y) {
+            return Verdict::Same { exact: true, fast: true };
+        }
+        match isomorphism_around_seed(x, y, true, seed, &cx, &cy) {
+            Some(_) => Verdict::Same { exact: false, fast: false },
+            None => Verdict::Different { fast: false },
+        }
+    });
+    sc.moving = cx;
+    verdict
+}
+
+/// The verdict of the candidates that send the other parts by their colours `cx` -> `cy` and
+/// the rigid types by the identity or by one of the seed's symmetries: `Some(Same)` if one is
+/// an isomorphism, `Some(Different)` if the colours tell the states apart or every symmetry
+/// was tried, `None` if only the search can decide.
+fn fixing_rigid(x: &CSet, cx: &Colours, y: &CSet, cy: &Colours, seed: &RigidSeed, sc: &mut Scratch) -> Option<Verdict> {
+    let s = x.schema();
+    let mut start = vec![None; s.n_obs()];
+    sc.perm.clear();
+    for o in s.obs().filter(|&o| !seed.is_rigid(o)) {
+        let mut sorted = cy[o.idx()].clone();
+        sorted.sort_unstable();
+        if sorted.windows(2).any(|w| w[0] == w[1]) {
+            return None;
+        }
+        start[o.idx()] = Some(sc.perm.len());
+        if !push_by_colour(&cx[o.idx()], &cy[o.idx()], sc) {
+            return Some(Verdict::Different { fast: true });
+        }
+    }
+    let moving = sc.perm.len();
+    if is_isomorphism(x, y, &Candidate { start: start.clone(), perm: &sc.perm, symmetric: None }, &mut sc.hit) {
+        let cand = Candidate { start, perm: &sc.perm, symmetric: None };
+        let exact = s.obs().all(|o| cand.identity(o) || x.parts(o).all(|p| cand.at(o, p) == p));
+        return Some(Verdict::Same { exact, fast: true });
+    }
+    let symmetries = seed.symmetries()?;
+    for sigma in symmetries {
+        sc.perm.truncate(moving);
+        for o in s.obs().filter(|&o| seed.is_rigid(o)) {
+            start[o.idx()] = Some(sc.perm.len());
+            sc.perm.extend_from_slice(&sigma[o.idx()]);
+        }
+        if is_isomorphism(x, y, &Candidate { start: start.clone(), perm: &sc.perm, symmetric: Some(seed) }, &mut sc.hit)
+        {
+            return Some(Verdict::Same { exact: false, fast: true });
+        }
+    }
+    Some(Verdict::Different { fast: true })
+}
+
+/// Whether two states have as many parts of each type and variables of each attribute type.
+fn comparable(x: &CSet, y: &CSet) -> bool {
+    let s = x.schema();
+    s.obs().all(|o| x.n_parts(o) == y.n_parts(o)) && s.attrtypes().all(|t| x.n_vars(t) == y.n_vars(t))
+}
+
+/// Whether `x` (its refined colours in `sc.cx`) and `y` are isomorphic respecting labels.
+pub(super) fn refined(x: &CSet, y: &CSet, sc: &mut Scratch) -> Verdict {
     let s = x.schema();
     let different = Verdict::Different { fast: true };
-    if s.obs().any(|o| x.n_parts(o) != y.n_parts(o)) || s.attrtypes().any(|t| x.n_vars(t) != y.n_vars(t)) {
+    if !comparable(x, y) {
         return different;
     }
     if same_tables(x, y) {
         return Verdict::Same { exact: true, fast: true };
     }
-    let cy = match seed {
-        Some(sd) => colours_seeded(y, true, sd),
-        None => colours(y, true),
-    };
+    let cy = colours(y, true);
     let mut start = vec![None; s.n_obs()];
     sc.perm.clear();
     for o in s.obs() {
@@ -98,10 +173,7 @@ pub(super) fn refined(x: &CSet, y: &CSet, seed: Option<&RigidSeed>, sc: &mut Scr
         sorted.sort_unstable();
         if sorted.windows(2).any(|w| w[0] == w[1]) {
             // Not discrete: only the backtracking search can decide.
-            let iso = match seed {
-                Some(sd) => isomorphism_seeded(x, y, true, sd).is_some(),
-                None => catplan_core::isomorphism(x, y, true).is_some(),
-            };
+            let iso = catplan_core::isomorphism(x, y, true).is_some();
             return if iso { Verdict::Same { exact: false, fast: false } } else { Verdict::Different { fast: false } };
         }
         start[o.idx()] = Some(sc.perm.len());
@@ -110,7 +182,7 @@ pub(super) fn refined(x: &CSet, y: &CSet, seed: Option<&RigidSeed>, sc: &mut Scr
             return different;
         }
     }
-    let cand = Candidate { start, perm: &sc.perm };
+    let cand = Candidate { start, perm: &sc.perm, symmetric: None };
     if !is_isomorphism(x, y, &cand, &mut sc.hit) {
         return different;
     }
@@ -123,7 +195,7 @@ pub(super) fn refined(x: &CSet, y: &CSet, seed: Option<&RigidSeed>, sc: &mut Scr
 fn is_isomorphism(x: &CSet, y: &CSet, cand: &Candidate<'_>, hit: &mut Vec<bool>) -> bool {
     let s = x.schema();
     for o in s.obs() {
-        if cand.identity(o) && x.shares_labels(y, o) {
+        if (cand.identity(o) && x.shares_labels(y, o)) || cand.by_symmetry(o) {
             continue;
         }
         hit.clear();
@@ -137,7 +209,7 @@ fn is_isomorphism(x: &CSet, y: &CSet, cand: &Candidate<'_>, hit: &mut Vec<bool>)
     }
     for h in s.homs() {
         let (d, c) = (s.hom(h).dom, s.hom(h).codom);
-        if cand.identity(d) && cand.identity(c) && x.same_hom_column(y, h) {
+        if (cand.identity(d) && cand.identity(c) && x.same_hom_column(y, h)) || cand.by_symmetry(d) {
             continue;
         }
         if x.parts(d).any(|p| cand.at(c, x.subpart(p, h)) != y.subpart(cand.at(d, p), h)) {
