@@ -174,6 +174,12 @@ impl CSet {
         self.creations
     }
 
+    /// Sets how many creating rewrites this state's history holds, for a state stored and read
+    /// back (a world in a database), so that what the next rewrite creates gets a fresh name.
+    pub fn set_creations(&mut self, n: u32) {
+        self.creations = n;
+    }
+
     /// Counts one more creating rewrite; returns its serial.
     pub(crate) fn next_creation(&mut self) -> u32 {
         self.creations += 1;

@@ -1,0 +1,128 @@
+//! One DPO step as one transaction: the world read inside it, the match found (or the given
+//! bindings checked) by the core's rule search, the rewrite done by the core, and only the
+//! difference written — deletes, inserts, changed values — with a log entry. If the match no
+//! longer holds, nothing is written and the error says which element or fact is gone.
+
+use crate::backend::{Backend, SqlValue};
+use crate::ddl::META;
+use crate::diff::{diff, Diff};
+use crate::error::DbError;
+use crate::log;
+use crate::read::read;
+use crate::world::{Ctx, World};
+use crate::write::write_diff;
+use catplan_core::{CSet, Rule};
+use catplan_plan::{Goal, PlanStep, Problem, Replayer, ValidationError};
+
+/// The rules a world's steps may use, with the order their generators print in.
+#[derive(Clone, Debug)]
+pub struct RuleSet {
+    /// The rules.
+    pub rules: Vec<Rule>,
+    /// Per rule, its generators in print order (may be empty).
+    pub orders: Vec<Vec<String>>,
+}
+
+/// Which step to take.
+#[derive(Clone, Debug)]
+pub enum StepRequest {
+    /// A rule and bindings of (some of) its generators to element names, as a plan step.
+    Bindings(PlanStep),
+    /// The `k`-th match (from 1) of a rule, in the order `catplan match` lists them.
+    Nth {
+        /// The rule.
+        rule: String,
+        /// Which match.
+        k: usize,
+    },
+}
+
+/// A step that was committed.
+#[derive(Clone, Debug)]
+pub struct Applied {
+    /// The step with every binding spelled out.
+    pub step: PlanStep,
+    /// Its number in the event log.
+    pub seq: i64,
+    /// The rows it wrote.
+    pub diff: Diff,
+    /// The world after it.
+    pub after: CSet,
+}
+
+impl World {
+    /// Applies one step in one transaction (see the module docs).
+    pub fn apply(&mut self, rules: &RuleSet, req: &StepRequest) -> Result<Applied, DbError> {
+        self.write(|db, ctx| apply_in(db, ctx, rules, req))
+    }
+}
+
+/// The planner's problem whose initial state is `state` (no goal): what the core's replay needs.
+pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet) -> Result<Problem, DbError> {
+    let invalid = |e: String| DbError::InvalidWorld { world: ctx.name.to_string(), why: e };
+    let schema = ctx.schema.clone();
+    let mut p = Problem::new(schema.clone(), state, rules.rules.clone(), Goal::never(schema))
+        .map_err(|e| invalid(e.to_string()))?;
+    for (i, order) in rules.orders.iter().enumerate().filter(|(_, o)| !o.is_empty()) {
+        p = p.with_generator_order(i, order.clone()).map_err(|e| DbError::Input(e.to_string()))?;
+    }
+    Ok(p)
+}
+
+fn apply_in(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRequest) -> Result<Applied, DbError> {
+    let snap = read(db, ctx)?;
+    let problem = problem_at(ctx, snap.state, rules)?;
+    let mut rp = Replayer::new(&problem);
+    let step = take(&mut rp, &problem, ctx, req)?;
+    let after = rp.state().clone();
+    let d = diff(&problem.init, &snap.ids, &after)?;
+    write_diff(db, ctx.name, ctx.schema, &d)?;
+    let sql = format!("UPDATE {META} SET creations = {}", db.placeholder(1));
+    db.exec(&sql, &[SqlValue::Int(i64::from(after.creations()))])?;
+    let seq = log::append(db, ctx.schema, "step", Some(&step), &d)?;
+    Ok(Applied { step, seq, diff: d, after })
+}
+
+/// Takes the step in the replayer, or says why it does not apply.
+fn take(rp: &mut Replayer, problem: &Problem, ctx: &Ctx, req: &StepRequest) -> Result<PlanStep, DbError> {
+    let gone = |step: String, e: ValidationError| DbError::NotApplicable {
+        world: ctx.name.to_string(),
+        step,
+        why: strip_step(&e.to_string()),
+    };
+    match req {
+        StepRequest::Bindings(st) => {
+            if problem.rule_index(&st.rule).is_none() {
+                return Err(unknown_rule(problem, &st.rule));
+            }
+            rp.apply_step(st).map_err(|e| gone(st.to_string(), e))
+        }
+        StepRequest::Nth { rule, k } => {
+            let i = problem.rule_index(rule).ok_or_else(|| unknown_rule(problem, rule))?;
+            let ms = problem.rules[i].compile().matches(rp.state(), *k);
+            let Some(m) = k.checked_sub(1).and_then(|j| ms.get(j)) else {
+                let n = ms.len();
+                return Err(DbError::NotApplicable {
+                    world: ctx.name.to_string(),
+                    step: format!("match {k} of `{rule}`"),
+                    why: format!("the rule has {n} match{} in the world now", if n == 1 { "" } else { "es" }),
+                });
+            };
+            let st = rp.step_for(i, m);
+            rp.apply(i, m).map_err(|e| gone(st.to_string(), e))
+        }
+    }
+}
+
+fn unknown_rule(problem: &Problem, rule: &str) -> DbError {
+    let names: Vec<&str> = problem.rules.iter().map(|r| r.name.as_str()).collect();
+    DbError::Input(format!("no rule named `{rule}` (the rules: {})", names.join(", ")))
+}
+
+/// A replay error without its `step N: ` prefix (a world step is not numbered).
+fn strip_step(s: &str) -> String {
+    match s.split_once(": ") {
+        Some((head, rest)) if head.starts_with("step ") => rest.to_string(),
+        _ => s.to_string(),
+    }
+}
