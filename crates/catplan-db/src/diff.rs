@@ -4,7 +4,6 @@
 //! differ are written.
 
 use crate::backend::SqlValue;
-use crate::ddl::{LABEL, NAME};
 use crate::error::DbError;
 use crate::read::sql_value;
 use crate::rows::NewRow;
@@ -126,14 +125,9 @@ fn row_of(x: &CSet, ids: &[Vec<i64>], o: ObId, p: Part) -> Result<NewRow, DbErro
 /// The columns in which a kept row differs.
 fn changes(x: &CSet, o: ObId, was: &NewRow, now: &NewRow) -> Vec<(String, SqlValue)> {
     let s = x.schema();
-    let text = |v: &Option<String>| v.as_ref().map_or(SqlValue::Null, |t| SqlValue::Text(t.clone()));
+    // Labels and names are not rewritten: a kept element keeps them (the planner's naming of
+    // implied elements, `counter` for `counter.counter_is`, is made afresh on every read).
     let mut set = Vec::new();
-    if was.label != now.label {
-        set.push((LABEL.to_string(), text(&now.label)));
-    }
-    if was.name != now.name {
-        set.push((NAME.to_string(), text(&now.name)));
-    }
     for (k, &h) in s.homs_out(o).iter().enumerate() {
         if was.homs[k] != now.homs[k] {
             set.push((s.hom(h).name.clone(), SqlValue::Int(now.homs[k])));

@@ -11,6 +11,7 @@ pub mod ddl;
 pub mod diff;
 pub mod error;
 pub mod execute;
+pub mod explain;
 pub mod load;
 pub mod log;
 pub mod postgres;

@@ -1,6 +1,5 @@
-//! Loading an instance into an empty world: every element a row (keys from 1 per table),
-//! implied elements named after their generators as plans name them, in one transaction
-//! with an entry in the log.
+//! Loading an instance into an empty world: every element a row (keys from 1 per table) with
+//! its label and display name, in one transaction with an entry in the log.
 
 use crate::backend::{Backend, Kind, SqlValue};
 use crate::ddl::{quote, META};
@@ -23,11 +22,9 @@ pub struct Loaded {
 impl World {
     /// Loads `x` (over the world's schema) into the world, which must hold no elements yet.
     pub fn load(&mut self, x: &CSet) -> Result<Loaded, DbError> {
-        let mut x = x.clone();
-        catplan_plan::name_implied_parts(&mut x);
         x.validate()
             .map_err(|e| DbError::Input(format!("{}: the instance is not a valid state: {e}", self.name)))?;
-        self.write(|db, ctx| load_in(db, ctx, &x))
+        self.write(|db, ctx| load_in(db, ctx, x))
     }
 }
 

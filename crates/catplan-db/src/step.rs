@@ -7,6 +7,7 @@ use crate::backend::{Backend, SqlValue};
 use crate::ddl::META;
 use crate::diff::{diff, Diff};
 use crate::error::DbError;
+use crate::explain::missing_fact;
 use crate::log;
 use crate::read::read;
 use crate::world::{Ctx, World};
@@ -92,10 +93,13 @@ fn take(rp: &mut Replayer, problem: &Problem, ctx: &Ctx, req: &StepRequest) -> R
     };
     match req {
         StepRequest::Bindings(st) => {
-            if problem.rule_index(&st.rule).is_none() {
-                return Err(unknown_rule(problem, &st.rule));
-            }
-            rp.apply_step(st).map_err(|e| gone(st.to_string(), e))
+            let i = problem.rule_index(&st.rule).ok_or_else(|| unknown_rule(problem, &st.rule))?;
+            rp.apply_step(st).map_err(|e| match (&e, missing_fact(&problem.rules[i], st, rp.state())) {
+                (ValidationError::NoMatch { .. }, Some(why)) => {
+                    DbError::NotApplicable { world: ctx.name.to_string(), step: st.to_string(), why }
+                }
+                _ => gone(st.to_string(), e),
+            })
         }
         StepRequest::Nth { rule, k } => {
             let i = problem.rule_index(rule).ok_or_else(|| unknown_rule(problem, rule))?;

@@ -2,7 +2,9 @@
 
 use clap::{Args, Parser, Subcommand};
 
+mod db;
 mod limit;
+pub use db::*;
 pub use limit::{CountLimit, TimeLimit};
 
 /// Knowledge-based task planning over C-sets with DPO rewriting.
@@ -82,6 +84,15 @@ Exit codes: 0 solved, 1 bad input, 3 unsolvable or a limit was reached (the stat
         after_help = "Examples:\n  catplan rewrite --schema graph.json --rule rule.json state.json\n  catplan rewrite --schema graph.json --rule rule.json state.json --match m.json"
     )]
     Rewrite(RewriteArgs),
+    /// The world in a database (SQLite file or PostgreSQL URL): init, load, show, export,
+    /// apply a step as a transaction, execute a plan, the event log, check.
+    #[command(after_help = "Examples:
+  catplan db init world.db --schema examples/kitchen/kitchen.cat
+  catplan db load world.db examples/kitchen/kitchen.cat start
+  catplan plan --db world.db examples/kitchen/kitchen.cat --plan-out plan.txt
+  catplan db execute world.db examples/kitchen/kitchen.cat plan.txt
+  catplan db log world.db")]
+    Db(DbArgs),
 }
 
 /// Options of `catplan plan`.
@@ -97,6 +108,10 @@ pub struct PlanArgs {
     /// The problem to solve (may be left out when the file has one).
     #[arg(long)]
     pub problem: Option<String>,
+    /// Plan from the world in this database (SQLite file or PostgreSQL URL) as it is now,
+    /// instead of the problem's `init`.
+    #[arg(long, value_name = "WORLD", conflicts_with = "pddl")]
+    pub db: Option<String>,
     /// The search algorithm [default: lazy-gbfs; astar with --optimal, or with an admissible
     /// --heuristic].
     #[arg(long, value_parser = ["bfs", "ucs", "astar", "gbfs", "lazy-gbfs", "wastar", "dfs"])]

@@ -125,7 +125,7 @@ pub fn run(a: &ApplyArgs) -> Result<(), Failure> {
 /// A copy of `h` whose unlabelled elements with a name are labelled by it, made an identifier
 /// (`q#1` becomes `q_1`; what it implies is written as its path), for writing the state as an
 /// instance.
-fn labelled(h: &CSet) -> CSet {
+pub(crate) fn labelled(h: &CSet) -> CSet {
     let mut out = h.clone();
     let mut taken: HashSet<String> =
         h.schema().obs().flat_map(|o| h.parts(o).filter_map(move |p| h.label(o, p).map(str::to_string))).collect();

@@ -1,8 +1,9 @@
 //! One module per subcommand, and what they share: loading a `.cat` file with its
 //! diagnostics printed, and finding items by name.
 
-mod apply;
+pub(crate) mod apply;
 mod check;
+pub(crate) mod db;
 mod export;
 mod hom;
 mod import;
@@ -35,6 +36,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Import(a) => import::run(&a),
         Command::Hom(a) => hom::run(&a),
         Command::Rewrite(a) => rewrite::run(&a),
+        Command::Db(a) => db::run(&a),
     }
 }
 
