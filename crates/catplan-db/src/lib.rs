@@ -20,6 +20,7 @@ pub mod rows;
 pub mod sqlite;
 pub mod step;
 pub mod stored_schema;
+pub mod test_support;
 pub mod world;
 pub mod write;
 
