@@ -8,10 +8,12 @@ use crate::error::DbError;
 use crate::stored_schema;
 use catplan_core::Schema;
 use std::sync::Arc;
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::time::Duration;
 
-/// The environment variable that makes a write pause this many milliseconds just before it
-/// commits, announcing it on stderr (the fault tests kill the process there).
+/// The environment variable that makes a write pause just before it commits, announcing it on
+/// stderr (the fault tests kill the process there): `MS` before every commit, `MS@N` before
+/// the process's N-th.
 pub const PAUSE_VAR: &str = "CATPLAN_DB_PAUSE_BEFORE_COMMIT";
 
 /// How often a transaction that hit a serialization failure is tried again.
@@ -164,9 +166,17 @@ fn table_exists_sql(db: &dyn Backend) -> String {
     }
 }
 
-/// The fault-test hook: sleeps [`PAUSE_VAR`] milliseconds if it is set.
+/// The fault-test hook: `MS` sleeps MS milliseconds before every commit of this process,
+/// `MS@N` only before its N-th (counting from 1), announcing it on stderr.
 fn pause_before_commit() {
-    let Some(ms) = std::env::var(PAUSE_VAR).ok().and_then(|v| v.trim().parse::<u64>().ok()) else { return };
-    eprintln!("catplan-db: pausing {ms} ms before commit ({PAUSE_VAR})");
+    static COMMITS: AtomicUsize = AtomicUsize::new(0);
+    let n = COMMITS.fetch_add(1, Ordering::SeqCst) + 1;
+    let Ok(v) = std::env::var(PAUSE_VAR) else { return };
+    let (ms, only) = v.trim().split_once('@').map_or((v.trim(), None), |(m, k)| (m, Some(k)));
+    let Ok(ms) = ms.parse::<u64>() else { return };
+    if only.and_then(|k| k.parse::<usize>().ok()).is_some_and(|k| k != n) {
+        return;
+    }
+    eprintln!("catplan-db: pausing {ms} ms before commit {n} ({PAUSE_VAR})");
     std::thread::sleep(Duration::from_millis(ms));
 }

@@ -39,7 +39,8 @@ pub enum DbCommand {
   catplan db apply world.db examples/kitchen/kitchen.cat --rule move --match 2 --json
 
 Exit codes: 0 applied, 1 bad input, 3 the step does not apply to the world as it is now.
-For fault tests, CATPLAN_DB_PAUSE_BEFORE_COMMIT=MS pauses MS milliseconds before the commit.")]
+For fault tests, CATPLAN_DB_PAUSE_BEFORE_COMMIT=MS pauses MS milliseconds before each commit
+(MS@N: only before the N-th, in `execute` step N), saying so on stderr.")]
     Apply(DbApplyArgs),
     /// Apply a plan step by step, each step its own transaction, stopping at the first step
     /// that no longer applies (exit 3, saying why).
