@@ -19,8 +19,10 @@ pub struct LogEntry {
     pub time: String,
     /// `load` or `step`.
     pub kind: String,
-    /// The step (rule and bindings) for a `step`.
+    /// The step (rule and every binding) for a `step`.
     pub step: Option<PlanStep>,
+    /// The step as plans print it (`move(loaf=bread, from=counter, to=stool)`).
+    pub printed: Option<String>,
     /// The rows deleted: `{"ob", "id", "name"}`.
     pub deleted: Json,
     /// The rows added.
@@ -37,7 +39,7 @@ impl LogEntry {
             "time": self.time,
             "kind": self.kind,
             "rule": self.step.as_ref().map(|s| s.rule.clone()),
-            "step": self.step.as_ref().map(ToString::to_string),
+            "step": self.printed,
             "bindings": self.step.as_ref().map(|s| serde_json::to_value(&s.bindings).unwrap_or(Json::Null)),
             "deleted": self.deleted,
             "added": self.added,
@@ -107,9 +109,9 @@ pub fn append(
 
 /// Every entry, in order.
 pub fn entries(db: &mut dyn Backend) -> Result<Vec<LogEntry>, DbError> {
-    let sql = format!("SELECT seq, time, kind, rule, bindings, deleted, added, changed FROM {LOG} ORDER BY seq");
+    let sql = format!("SELECT seq, time, kind, rule, bindings, deleted, added, changed, step FROM {LOG} ORDER BY seq");
     let t = Kind::Text;
-    let rows = db.query(&sql, &[], &[Kind::Int, t, t, t, t, t, t, t])?;
+    let rows = db.query(&sql, &[], &[Kind::Int, t, t, t, t, t, t, t, t])?;
     let parse = |v: &SqlValue| v.as_text().and_then(|s| serde_json::from_str(s).ok()).unwrap_or(Json::Null);
     Ok(rows
         .iter()
@@ -127,6 +129,7 @@ pub fn entries(db: &mut dyn Backend) -> Result<Vec<LogEntry>, DbError> {
                 time: r[1].as_text().unwrap_or_default().to_string(),
                 kind: r[2].as_text().unwrap_or_default().to_string(),
                 step,
+                printed: r[8].as_text().map(str::to_string),
                 deleted: parse(&r[5]),
                 added: parse(&r[6]),
                 changed: parse(&r[7]),

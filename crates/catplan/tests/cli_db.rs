@@ -203,7 +203,8 @@ fn a_killed_execute_stops_between_steps() {
         let log: Json = serde_json::from_str(&ok(&["db", "log", &world, "--json"])).unwrap();
         let entries = log["entries"].as_array().unwrap();
         assert_eq!(entries.len(), 2, "{world}: the load and step 1 only: {entries:?}");
-        assert_eq!(entries[1]["step"], "move(loaf=b0, from=c0, to=t0, r=r0)");
+        assert_eq!(entries[1]["step"], "move(loaf=b0, from=c0, to=t0)");
+        assert_eq!(entries[1]["bindings"]["r"], "r0");
         // Executing the plan again: step 1 no longer applies (it was done), and says so.
         let again = run(&["db", "execute", &world, &file, &plan]);
         assert_eq!(again.status.code(), Some(3), "{}", text(&again));

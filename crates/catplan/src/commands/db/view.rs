@@ -58,7 +58,7 @@ pub fn log(a: &DbWorldArgs) -> Result<(), Failure> {
     }
     let mut t = String::new();
     for e in &entries {
-        let what = e.step.as_ref().map_or_else(|| e.kind.clone(), ToString::to_string);
+        let what = e.printed.clone().unwrap_or_else(|| e.kind.clone());
         let _ = writeln!(t, "{:>3}  {}  {what}", e.seq, e.time);
         let _ = writeln!(t, "       {}", summary(e));
     }
