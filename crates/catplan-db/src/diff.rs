@@ -59,7 +59,8 @@ pub fn diff(before: &CSet, ids: &[Vec<i64>], after: &CSet) -> Result<Diff, DbErr
     let mut new_ids: Vec<Vec<i64>> = Vec::with_capacity(s.n_obs());
     let mut kept_of: Vec<Vec<Option<Part>>> = Vec::with_capacity(s.n_obs());
     for o in s.obs() {
-        let by_name: HashMap<String, Part> = before.parts(o).filter_map(|p| before.name(o, p).map(|n| (n, p))).collect();
+        let by_name: HashMap<String, Part> =
+            before.parts(o).filter_map(|p| before.name(o, p).map(|n| (n, p))).collect();
         let mut next = ids[o.idx()].last().copied().unwrap_or(0) + 1;
         let mut used = vec![false; before.n_parts(o) as usize];
         let (mut keys, mut kept) = (Vec::new(), Vec::new());

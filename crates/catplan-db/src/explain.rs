@@ -24,11 +24,8 @@ pub fn missing_fact(rule: &Rule, step: &PlanStep, x: &CSet) -> Option<String> {
             if img[o.idx()][p as usize] != UNDEF || s.homs_out(o).is_empty() {
                 continue;
             }
-            let legs: Vec<(usize, Part)> = s
-                .homs_out(o)
-                .iter()
-                .map(|&h| (h.idx(), img[s.hom(h).codom.idx()][l.subpart(p, h) as usize]))
-                .collect();
+            let legs: Vec<(usize, Part)> =
+                s.homs_out(o).iter().map(|&h| (h.idx(), img[s.hom(h).codom.idx()][l.subpart(p, h) as usize])).collect();
             if legs.iter().any(|&(_, t)| t == UNDEF) {
                 continue;
             }

@@ -22,8 +22,7 @@ pub struct Loaded {
 impl World {
     /// Loads `x` (over the world's schema) into the world, which must hold no elements yet.
     pub fn load(&mut self, x: &CSet) -> Result<Loaded, DbError> {
-        x.validate()
-            .map_err(|e| DbError::Input(format!("{}: the instance is not a valid state: {e}", self.name)))?;
+        x.validate().map_err(|e| DbError::Input(format!("{}: the instance is not a valid state: {e}", self.name)))?;
         self.write(|db, ctx| load_in(db, ctx, x))
     }
 }

@@ -74,13 +74,7 @@ pub fn diff_json(s: &Schema, d: &Diff) -> (Json, Json, Json) {
 }
 
 /// Appends an entry; returns its number.
-pub fn append(
-    db: &mut dyn Backend,
-    s: &Schema,
-    kind: &str,
-    step: Option<&PlanStep>,
-    d: &Diff,
-) -> Result<i64, DbError> {
+pub fn append(db: &mut dyn Backend, s: &Schema, kind: &str, step: Option<&PlanStep>, d: &Diff) -> Result<i64, DbError> {
     let next = db.query(&format!("SELECT coalesce(max(seq), 0) + 1 FROM {LOG}"), &[], &[Kind::Int])?;
     let seq = next.first().and_then(|r| r[0].as_int()).unwrap_or(1);
     let (deleted, added, changed) = diff_json(s, d);
@@ -118,10 +112,7 @@ pub fn entries(db: &mut dyn Backend) -> Result<Vec<LogEntry>, DbError> {
         .map(|r| {
             let step = r[3].as_text().map(|rule| PlanStep {
                 rule: rule.to_string(),
-                bindings: r[4]
-                    .as_text()
-                    .and_then(|b| serde_json::from_str::<Bindings>(b).ok())
-                    .unwrap_or_default(),
+                bindings: r[4].as_text().and_then(|b| serde_json::from_str::<Bindings>(b).ok()).unwrap_or_default(),
                 shown: Vec::new(),
             });
             LogEntry {
@@ -144,13 +135,7 @@ pub fn now_utc() -> String {
     let secs = d.as_secs() as i64;
     let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
     let (y, m, day) = civil_from_days(days);
-    format!(
-        "{y:04}-{m:02}-{day:02}T{:02}:{:02}:{:02}.{:03}Z",
-        rem / 3600,
-        rem % 3600 / 60,
-        rem % 60,
-        d.subsec_millis()
-    )
+    format!("{y:04}-{m:02}-{day:02}T{:02}:{:02}:{:02}.{:03}Z", rem / 3600, rem % 3600 / 60, rem % 60, d.subsec_millis())
 }
 
 /// The proleptic Gregorian date of a day count from 1970-01-01 (Howard Hinnant's algorithm).

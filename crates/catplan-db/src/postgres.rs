@@ -21,8 +21,11 @@ impl Postgres {
     /// Connects to the server the URL names.
     pub fn connect(url: &str) -> Result<Postgres, DbError> {
         let world = display_target(url);
-        let client = Client::connect(url, NoTls)
-            .map_err(|e| DbError::Sql { world: world.clone(), message: format!("cannot connect: {e}"), retry: false })?;
+        let client = Client::connect(url, NoTls).map_err(|e| DbError::Sql {
+            world: world.clone(),
+            message: format!("cannot connect: {e}"),
+            retry: false,
+        })?;
         let mut p = Postgres { client, world, prepared: HashMap::new() };
         p.batch("SET client_min_messages = WARNING")?;
         Ok(p)
@@ -108,9 +111,7 @@ impl Backend for Postgres {
         let refs: Vec<&(dyn ToSql + Sync)> = boxed.iter().map(|b| b.as_ref()).collect();
         let rows = self.client.query(&st, &refs).map_err(|e| pg_error(&self.world, sql, &e))?;
         rows.iter()
-            .map(|row| {
-                kinds.iter().enumerate().map(|(i, &k)| cell(row, i, k)).collect::<Result<Vec<_>, _>>()
-            })
+            .map(|row| kinds.iter().enumerate().map(|(i, &k)| cell(row, i, k)).collect::<Result<Vec<_>, _>>())
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| pg_error(&self.world, sql, &e))
     }

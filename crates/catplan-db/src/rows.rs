@@ -99,7 +99,9 @@ fn one_row(n: u64, world: &str, table: &str, id: i64) -> Result<(), DbError> {
     } else {
         Err(DbError::Sql {
             world: world.to_string(),
-            message: format!("row {id} of table `{table}` changed under the step (another writer); nothing was written"),
+            message: format!(
+                "row {id} of table `{table}` changed under the step (another writer); nothing was written"
+            ),
             retry: true,
         })
     }

@@ -7,8 +7,8 @@ use crate::ddl::{self, FORMAT, META};
 use crate::error::DbError;
 use crate::stored_schema;
 use catplan_core::Schema;
-use std::sync::Arc;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::Duration;
 
 /// The environment variable that makes a write pause just before it commits, announcing it on

@@ -99,10 +99,7 @@ fn a_step_writes_its_difference_and_a_gone_fact_is_named() {
         // The same step again: the fact it deletes is gone, and nothing is written.
         let err = w.apply(&rs, &StepRequest::Bindings(mv)).unwrap_err();
         assert!(matches!(err, DbError::NotApplicable { .. }), "{target}: {err}");
-        assert!(
-            err.to_string().contains("no InOn with above = bread, below = counter"),
-            "{target}: {err}"
-        );
+        assert!(err.to_string().contains("no InOn with above = bread, below = counter"), "{target}: {err}");
         assert_eq!(rows(&w.state().unwrap().state), rows(&after), "{target}");
         let log = w.log().unwrap();
         assert_eq!(log.len(), 2, "{target}");
@@ -120,7 +117,8 @@ fn a_step_writes_its_difference_and_a_gone_fact_is_named() {
 #[test]
 fn another_schema_is_refused() {
     let l = kitchen();
-    let other = load_text("other", "schema Kitchen {\n  ob Thing\n  attrtype Name = String\n  attr name : Thing -> Name\n}\n");
+    let other =
+        load_text("other", "schema Kitchen {\n  ob Thing\n  attrtype Name = String\n  attr name : Thing -> Name\n}\n");
     for target in fresh_worlds("other_schema") {
         let _ = kitchen_world(&target, &l);
         let w = World::open(&target).unwrap();

@@ -74,12 +74,8 @@ fn new_world(world: &str, file: &str, instance: &str) {
 
 /// Starts a catplan that pauses before a commit, and waits until it says it is pausing.
 fn paused(args: &[&str], pause: &str) -> Child {
-    let mut child = catplan(args)
-        .env(catplan_db::PAUSE_VAR, pause)
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
+    let mut child =
+        catplan(args).env(catplan_db::PAUSE_VAR, pause).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn().unwrap();
     let mut err = BufReader::new(child.stderr.take().unwrap());
     let mut line = String::new();
     loop {
@@ -133,7 +129,9 @@ fn concurrent_random_steps_equal_the_logged_serial_order() {
                     for _ in 0..25 {
                         let (b, f, t) = (format!("loaf=b{}", next(4)), places[next(4)], places[next(4)]);
                         let (f, t) = (format!("from={f}"), format!("to={t}"));
-                        let o = run(&["db", "apply", &world, &file, "--rule", "move", "--bind", &b, "--bind", &f, "--bind", &t]);
+                        let o = run(&[
+                            "db", "apply", &world, &file, "--rule", "move", "--bind", &b, "--bind", &f, "--bind", &t,
+                        ]);
                         codes.push((o.status.code(), text(&o)));
                     }
                     codes
@@ -224,7 +222,18 @@ fn execute_stops_at_the_first_step_perception_invalidated() {
         assert_eq!(steps.len(), 2, "{printed}");
         // Perception: someone puts loaf b3 onto the loaf that step 2 moves.
         let second_loaf = if steps[1].contains("loaf=b0") { "b0" } else { "b2" };
-        ok(&["db", "apply", &world, &file, "--rule", "move", "--bind", "loaf=b3", "--bind", &format!("to={second_loaf}")]);
+        ok(&[
+            "db",
+            "apply",
+            &world,
+            &file,
+            "--rule",
+            "move",
+            "--bind",
+            "loaf=b3",
+            "--bind",
+            &format!("to={second_loaf}"),
+        ]);
         let o = run(&["db", "execute", &world, &file, &plan_path]);
         let t = text(&o);
         assert_eq!(o.status.code(), Some(3), "{world}: {t}");

@@ -27,9 +27,10 @@ fn mask_times(line: &str) -> String {
     let shape = "dddd-dd-ddTdd:dd:dd.dddZ";
     let chars: Vec<char> = line.chars().collect();
     let fits = |at: usize| {
-        shape.chars().enumerate().all(|(i, s)| {
-            chars.get(at + i).is_some_and(|&c| if s == 'd' { c.is_ascii_digit() } else { c == s })
-        })
+        shape
+            .chars()
+            .enumerate()
+            .all(|(i, s)| chars.get(at + i).is_some_and(|&c| if s == 'd' { c.is_ascii_digit() } else { c == s }))
     };
     let (mut out, mut i) = (String::new(), 0);
     while i < chars.len() {

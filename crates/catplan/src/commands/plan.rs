@@ -18,8 +18,7 @@ pub fn run(a: &PlanArgs) -> Result<(), Failure> {
     let file = a.file.as_deref().expect("clap requires FILE without --pddl");
     let loaded = load_cat(file, a.json)?;
     let decl = find_problem(&loaded, file, a.problem.as_deref(), a.json)?;
-    let mut problem =
-        to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
+    let mut problem = to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
     if let Some(world) = &a.db {
         super::db::world_for_plan(&mut problem, &loaded, &decl.schema, world, file, a.json)?;
     }

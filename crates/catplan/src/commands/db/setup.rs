@@ -21,7 +21,12 @@ pub fn init(a: &DbInitArgs) -> Result<(), Failure> {
             let names: Vec<&str> = many.iter().map(|s| s.name.as_str()).collect();
             return Err(input_error(
                 a.json,
-                format!("{}: declares {} schemas; choose one with --schema-name ({})", a.schema, many.len(), names.join(", ")),
+                format!(
+                    "{}: declares {} schemas; choose one with --schema-name ({})",
+                    a.schema,
+                    many.len(),
+                    names.join(", ")
+                ),
             ));
         }
     };
@@ -54,19 +59,29 @@ pub fn load(a: &DbLoadArgs) -> Result<(), Failure> {
     if inst.schema != w.schema_name {
         return Err(input_error(
             a.json,
-            format!("{}: instance `{}` is over schema `{}`, the world's is `{}`", a.file, inst.name, inst.schema, w.schema_name),
+            format!(
+                "{}: instance `{}` is over schema `{}`, the world's is `{}`",
+                a.file, inst.name, inst.schema, w.schema_name
+            ),
         ));
     }
     let done = w.load(&inst.cset).map_err(|e| db_failure(a.json, &e))?;
     let total: usize = done.rows.iter().map(|(_, n)| n).sum();
     if a.json {
-        let rows: serde_json::Map<String, serde_json::Value> = done.rows.iter().map(|(t, n)| (t.clone(), json!(n))).collect();
+        let rows: serde_json::Map<String, serde_json::Value> =
+            done.rows.iter().map(|(t, n)| (t.clone(), json!(n))).collect();
         let v = json!({"status": "ok", "world": w.name, "instance": inst.name, "elements": total, "rows": rows, "log": done.seq});
         return emit(None, &format!("{v}\n"));
     }
     let per: Vec<String> = done.rows.iter().filter(|(_, n)| *n > 0).map(|(t, n)| format!("{t} {n}")).collect();
     emit(
         None,
-        &format!("loaded `{}` into {}: {total} elements ({}), log entry {}\n", inst.name, w.name, per.join(", "), done.seq),
+        &format!(
+            "loaded `{}` into {}: {total} elements ({}), log entry {}\n",
+            inst.name,
+            w.name,
+            per.join(", "),
+            done.seq
+        ),
     )
 }

@@ -55,8 +55,7 @@ fn diff_text(w: &World, d: &Diff) -> String {
     let s = &w.schema;
     let or_nothing = |v: Vec<String>| if v.is_empty() { "nothing".to_string() } else { v.join(", ") };
     let deleted = d.deleted.iter().map(|r| format!("{} {}", s.ob_name(r.ob), r.name)).collect();
-    let added =
-        d.added.iter().map(|r| format!("{} {}", s.ob_name(r.ob), r.name.clone().unwrap_or_default())).collect();
+    let added = d.added.iter().map(|r| format!("{} {}", s.ob_name(r.ob), r.name.clone().unwrap_or_default())).collect();
     let mut t = String::new();
     let _ = writeln!(t, "  deleted  {}", or_nothing(deleted));
     let _ = writeln!(t, "  added    {}", or_nothing(added));
@@ -139,7 +138,10 @@ pub(crate) fn world_for_plan(
     if schema_name != w.schema_name {
         return Err(input_error(
             json,
-            format!("{file}: the problem is over schema `{schema_name}`, the world {} over `{}`", w.name, w.schema_name),
+            format!(
+                "{file}: the problem is over schema `{schema_name}`, the world {} over `{}`",
+                w.name, w.schema_name
+            ),
         ));
     }
     if let Some(def) = loaded.module.schema(schema_name) {
