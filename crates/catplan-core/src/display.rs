@@ -3,6 +3,7 @@
 
 use crate::cset::Part;
 use crate::schema::ObId;
+use rustc_hash::FxHashMap;
 use std::sync::Arc;
 
 /// A part's display name, packed: 0 for none, else `(base index + 1) << 32 | serial`, where
@@ -11,11 +12,13 @@ use std::sync::Arc;
 type NameTag = u64;
 
 /// The display names of a C-set: per object type a column of tags (empty until a part of the
-/// type is named), and the interned bases they point into.
+/// type is named), and the interned bases they point into, with their index by text (a state
+/// read back from a database names every part with a base of its own).
 #[derive(Clone, Debug, Default)]
 pub(crate) struct DisplayNames {
     cols: Vec<Arc<Vec<NameTag>>>,
     bases: Vec<Arc<str>>,
+    base_index: FxHashMap<Arc<str>, usize>,
 }
 
 impl DisplayNames {
@@ -34,11 +37,11 @@ impl DisplayNames {
 
     /// Names part `x` of `ob` (one of `n_parts`) after `base`, as created by rewrite `serial`.
     pub(crate) fn set(&mut self, ob: ObId, x: Part, n_parts: usize, base: &Arc<str>, serial: u32) {
-        let found = self.bases.iter().position(|b| Arc::ptr_eq(b, base));
-        let i = match found.or_else(|| self.bases.iter().position(|b| b == base)) {
-            Some(i) => i,
+        let i = match self.base_index.get(base) {
+            Some(&i) => i,
             None => {
                 self.bases.push(base.clone());
+                self.base_index.insert(base.clone(), self.bases.len() - 1);
                 self.bases.len() - 1
             }
         };

@@ -84,3 +84,21 @@ fn a_limit_of_ten_thousand_factors_is_computed() {
     // C2 x C3 = C6: 6 vertices and 6 edges.
     assert_eq!(sizes, (2, 10_000, 12));
 }
+
+#[test]
+fn naming_a_hundred_thousand_parts_takes_linear_time() {
+    // A state read back from a database names every part afresh; each name is its own base.
+    let s = graph_schema();
+    let mut x = catplan_core::CSet::new(s.clone());
+    let v = s.ob_by_name("V").unwrap();
+    x.add_parts(v, 100_000);
+    let t = std::time::Instant::now();
+    for p in x.parts(v) {
+        x.set_name(v, p, &format!("v{p}.is"));
+    }
+    let secs = t.elapsed().as_secs_f64();
+    assert_eq!(x.name(v, 99_999).as_deref(), Some("v99999.is"));
+    assert_eq!(x.find_name(v, "v5.is"), Some(5));
+    // Quadratic interning (a linear scan of the bases per name) takes minutes here.
+    assert!(secs < 5.0, "naming 100,000 parts took {secs:.1} s");
+}

@@ -59,22 +59,22 @@ pub fn diff(before: &CSet, ids: &[Vec<i64>], after: &CSet) -> Result<Diff, DbErr
     let mut new_ids: Vec<Vec<i64>> = Vec::with_capacity(s.n_obs());
     let mut kept_of: Vec<Vec<Option<Part>>> = Vec::with_capacity(s.n_obs());
     for o in s.obs() {
-        let by_name: HashMap<String, Part> =
-            before.parts(o).filter_map(|p| before.name(o, p).map(|n| (n, p))).collect();
+        let kept = pair_parts(before, after, o);
         let mut next = ids[o.idx()].last().copied().unwrap_or(0) + 1;
         let mut used = vec![false; before.n_parts(o) as usize];
-        let (mut keys, mut kept) = (Vec::new(), Vec::new());
-        for p in after.parts(o) {
-            let old = after.name(o, p).and_then(|n| by_name.get(&n).copied()).filter(|&q| !used[q as usize]);
-            if let Some(q) = old {
-                used[q as usize] = true;
-                keys.push(ids[o.idx()][q as usize]);
-            } else {
-                keys.push(next);
-                next += 1;
-            }
-            kept.push(old);
-        }
+        let keys = kept
+            .iter()
+            .map(|k| match k {
+                Some(q) => {
+                    used[*q as usize] = true;
+                    ids[o.idx()][*q as usize]
+                }
+                None => {
+                    next += 1;
+                    next - 1
+                }
+            })
+            .collect();
         for q in before.parts(o).filter(|&q| !used[q as usize]) {
             let name = before.name(o, q).unwrap_or_default();
             out.deleted.push(Deleted { ob: o, id: ids[o.idx()][q as usize], name });
@@ -84,15 +84,13 @@ pub fn diff(before: &CSet, ids: &[Vec<i64>], after: &CSet) -> Result<Diff, DbErr
     }
     for o in s.obs() {
         for p in after.parts(o) {
-            let row = row_of(after, &new_ids, o, p)?;
             match kept_of[o.idx()][p as usize] {
-                None => out.added.push(row),
+                None => out.added.push(row_of(after, &new_ids, o, p)?),
                 Some(q) => {
-                    let was = row_of(before, ids, o, q)?;
-                    let set = changes(after, o, &was, &row);
+                    let set = changes(before, ids, q, after, &new_ids, p, o)?;
                     if !set.is_empty() {
-                        let name = row.name.clone().unwrap_or_default();
-                        out.changed.push(Changed { ob: o, id: row.id, name, set });
+                        let name = after.name(o, p).unwrap_or_default();
+                        out.changed.push(Changed { ob: o, id: new_ids[o.idx()][p as usize], name, set });
                     }
                 }
             }
@@ -101,43 +99,85 @@ pub fn diff(before: &CSet, ids: &[Vec<i64>], after: &CSet) -> Result<Diff, DbErr
     Ok(out)
 }
 
+/// For each part of `ob` in `after`, the part of `before` that is the same element (same
+/// label or name), if any. A part that kept its id is found without a lookup.
+fn pair_parts(before: &CSet, after: &CSet, o: ObId) -> Vec<Option<Part>> {
+    let same_at = |p: Part| {
+        p < before.n_parts(o)
+            && match (before.label(o, p), after.label(o, p)) {
+                (Some(a), Some(b)) => a == b,
+                (None, None) => before.name(o, p).is_some_and(|n| after.name(o, p).as_deref() == Some(n.as_str())),
+                _ => false,
+            }
+    };
+    let mut by_name: Option<HashMap<String, Part>> = None;
+    let mut taken = vec![false; before.n_parts(o) as usize];
+    let mut out = Vec::with_capacity(after.n_parts(o) as usize);
+    for p in after.parts(o) {
+        let found = if same_at(p) {
+            Some(p)
+        } else {
+            let map = by_name
+                .get_or_insert_with(|| before.parts(o).filter_map(|q| before.name(o, q).map(|n| (n, q))).collect());
+            after.name(o, p).and_then(|n| map.get(&n).copied())
+        };
+        let found = found.filter(|&q| !taken[q as usize]);
+        if let Some(q) = found {
+            taken[q as usize] = true;
+        }
+        out.push(found);
+    }
+    out
+}
+
 /// The row of part `p` of `ob` in `x`, keys taken from `ids`.
 fn row_of(x: &CSet, ids: &[Vec<i64>], o: ObId, p: Part) -> Result<NewRow, DbError> {
     let s = x.schema();
     let name = x.name(o, p);
     let homs = s.homs_out(o).iter().map(|&h| ids[s.hom(h).codom.idx()][x.subpart(p, h) as usize]).collect();
-    let attrs = s
-        .attrs_of(o)
-        .iter()
-        .map(|&a| {
-            sql_value(x.attr(p, a)).ok_or_else(|| {
-                DbError::Input(format!(
-                    "{} `{}`: attribute `{}` has no value (a variable), which a column cannot hold",
-                    s.ob_name(o),
-                    name.clone().unwrap_or_else(|| format!("#{}", p + 1)),
-                    s.attr(a).name
-                ))
-            })
-        })
-        .collect::<Result<Vec<_>, _>>()?;
+    let attrs = s.attrs_of(o).iter().map(|&a| column(x, o, p, a)).collect::<Result<Vec<_>, _>>()?;
     Ok(NewRow { ob: o, id: ids[o.idx()][p as usize], label: x.label(o, p).map(str::to_string), name, homs, attrs })
 }
 
-/// The columns in which a kept row differs.
-fn changes(x: &CSet, o: ObId, was: &NewRow, now: &NewRow) -> Vec<(String, SqlValue)> {
-    let s = x.schema();
+/// The columns in which a kept row differs: part `q` of `before` against part `p` of `after`.
+fn changes(
+    before: &CSet,
+    ids: &[Vec<i64>],
+    q: Part,
+    after: &CSet,
+    new_ids: &[Vec<i64>],
+    p: Part,
+    o: ObId,
+) -> Result<Vec<(String, SqlValue)>, DbError> {
     // Labels and names are not rewritten: a kept element keeps them (the planner's naming of
     // implied elements, `counter` for `counter.counter_is`, is made afresh on every read).
+    let s = before.schema();
     let mut set = Vec::new();
-    for (k, &h) in s.homs_out(o).iter().enumerate() {
-        if was.homs[k] != now.homs[k] {
-            set.push((s.hom(h).name.clone(), SqlValue::Int(now.homs[k])));
+    for &h in s.homs_out(o) {
+        let c = s.hom(h).codom.idx();
+        let (was, now) = (ids[c][before.subpart(q, h) as usize], new_ids[c][after.subpart(p, h) as usize]);
+        if was != now {
+            set.push((s.hom(h).name.clone(), SqlValue::Int(now)));
         }
     }
-    for (k, &a) in s.attrs_of(o).iter().enumerate() {
-        if was.attrs[k] != now.attrs[k] {
-            set.push((s.attr(a).name.clone(), now.attrs[k].clone()));
+    for &a in s.attrs_of(o) {
+        if before.attr(q, a) != after.attr(p, a) {
+            let v = column(after, o, p, a)?;
+            set.push((s.attr(a).name.clone(), v));
         }
     }
-    set
+    Ok(set)
+}
+
+/// The column value of attribute `a` of part `p` (an attribute variable cannot be stored).
+fn column(x: &CSet, o: ObId, p: Part, a: catplan_core::AttrId) -> Result<SqlValue, DbError> {
+    let s = x.schema();
+    sql_value(x.attr(p, a)).ok_or_else(|| {
+        DbError::Input(format!(
+            "{} `{}`: attribute `{}` has no value (a variable), which a column cannot hold",
+            s.ob_name(o),
+            x.name(o, p).unwrap_or_else(|| format!("#{}", p + 1)),
+            s.attr(a).name
+        ))
+    })
 }

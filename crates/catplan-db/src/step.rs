@@ -71,17 +71,40 @@ pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet) -> Result<Problem, Db
 }
 
 fn apply_in(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRequest) -> Result<Applied, DbError> {
+    let mut t = Phases::start();
     let snap = read(db, ctx)?;
+    t.lap("read");
     let problem = problem_at(ctx, snap.state, rules)?;
     let mut rp = Replayer::new(&problem);
     let step = take(&mut rp, &problem, ctx, req)?;
     let after = rp.state().clone();
+    t.lap("match+rewrite");
     let d = diff(&problem.init, &snap.ids, &after)?;
+    t.lap("diff");
     write_diff(db, ctx.name, ctx.schema, &d)?;
     let sql = format!("UPDATE {META} SET creations = {}", db.placeholder(1));
     db.exec(&sql, &[SqlValue::Int(i64::from(after.creations()))])?;
     let seq = log::append(db, ctx.schema, "step", Some(&step), &d)?;
+    t.lap("write");
     Ok(Applied { step, seq, diff: d, after })
+}
+
+/// The environment variable that makes a step print how long each phase took (stderr).
+pub const TIMING_VAR: &str = "CATPLAN_DB_TIMING";
+
+/// Phase timings of a step, printed when [`TIMING_VAR`] is set.
+struct Phases(Option<std::time::Instant>);
+
+impl Phases {
+    fn start() -> Phases {
+        Phases(std::env::var_os(TIMING_VAR).map(|_| std::time::Instant::now()))
+    }
+    fn lap(&mut self, what: &str) {
+        if let Some(t) = self.0 {
+            eprintln!("catplan-db: {what}: {:.1} ms", t.elapsed().as_secs_f64() * 1000.0);
+            self.0 = Some(std::time::Instant::now());
+        }
+    }
 }
 
 /// Takes the step in the replayer, or says why it does not apply.
