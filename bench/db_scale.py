@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """The world in a database at scale: a kitchen of about 100,000 elements (L loaves of 8 slices,
 each on one of L/5 counters) loaded into SQLite and PostgreSQL, then single `move` steps applied
-with `catplan db apply` (each its own transaction). Prints the medians.
+with `catplan db apply` (each its own transaction, the whole process timed). Prints the medians;
+`CATPLAN_DB_TIMING=1` makes each step print its phases (read, match and rewrite, diff, write).
 
 Usage: python3 bench/db_scale.py [--loaves 9000] [--steps 5] [--postgres postgresql://u@host/postgres]
 (without --postgres, CATPLAN_TEST_POSTGRES_URL is used if set; .ci/start-postgres.sh starts a server)
@@ -39,8 +40,9 @@ def timed(cmd):
 def bench(catplan, world, path, steps):
     timed([catplan, "db", "init", world, "--schema", KITCHEN])
     load = timed([catplan, "db", "load", world, path, "big"])
-    applies = [timed([catplan, "db", "apply", world, path, "--rule", "move", "--bind", f"loaf=loaf{k}",
-                      "--bind", "to=stool" if k % 2 == 0 else f"to=c{k}"]) for k in range(steps)]
+    # The rules come from kitchen.cat: the world itself is in the database, not in a file.
+    applies = [timed([catplan, "db", "apply", world, KITCHEN, "--rule", "move", "--bind", f"loaf=loaf{k}",
+                      "--bind", "to=stool" if k % 2 == 0 else f"to=c{k + 2}"]) for k in range(steps)]
     show = timed([catplan, "db", "show", world, "--json"])
     return load, statistics.median(applies), show
 
