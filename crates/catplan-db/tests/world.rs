@@ -182,3 +182,23 @@ fn check_finds_a_row_pointing_nowhere() {
     let report = w.check().unwrap();
     assert!(report.problems.iter().any(|p| p.contains("`Stool`")), "{:?}", report.problems);
 }
+
+#[test]
+fn an_added_fact_already_there_writes_nothing() {
+    // `unique InOn(above, below)` is set semantics: adding the fact that holds merges into it.
+    let k = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/kitchen/kitchen.cat");
+    let text = format!(
+        "import {:?}\nrule again {{\n  keep {{ loaf : BreadLoaf; on : Thing; r : InOn {{ above = loaf, below = on }} }}\n  add {{ r3 : InOn {{ above = loaf, below = on }} }}\n}}\n",
+        k.display().to_string()
+    );
+    let l = load_text("again", &text);
+    let rs = rules(&l);
+    for target in fresh_worlds("set_semantics") {
+        let mut w = kitchen_world(&target, &l);
+        let before = rows(&w.state().unwrap().state);
+        let done = w.apply(&rs, &StepRequest::Nth { rule: "again".into(), k: 1 }).unwrap();
+        assert!(done.diff.is_empty(), "{target}: {:?}", done.diff);
+        assert_eq!(rows(&w.state().unwrap().state), before, "{target}");
+        assert_eq!(w.log().unwrap().len(), 2, "{target}: the step is logged all the same");
+    }
+}
