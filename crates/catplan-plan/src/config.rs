@@ -21,6 +21,10 @@ pub enum Algorithm {
     /// Greedy best-first with deferred evaluation: successors are queued with their parent's
     /// estimate and evaluated only when taken from the queue.
     LazyGbfs,
+    /// LAMA's search (Richter and Westphal): lazy greedy best-first taking turns between an hFF
+    /// queue and a landmark-count queue (landmarks counted from the start, with necessary
+    /// orderings), each with its preferred-operator queue, boosted on progress.
+    Lama,
     /// Weighted A*, `f = g + w·h` ([`SearchConfig::weight`]).
     Wastar,
     /// The authors' baseline: depth-first up to [`SearchConfig::depth_bound`] steps, rules and
@@ -41,6 +45,7 @@ impl Algorithm {
             Algorithm::Astar => "astar",
             Algorithm::Gbfs => "gbfs",
             Algorithm::LazyGbfs => "lazy-gbfs",
+            Algorithm::Lama => "lama",
             Algorithm::Wastar => "wastar",
             Algorithm::Dfs => "dfs",
         }
@@ -56,9 +61,10 @@ impl std::str::FromStr for Algorithm {
             "astar" | "a*" => Algorithm::Astar,
             "gbfs" => Algorithm::Gbfs,
             "lazy-gbfs" | "lazy_gbfs" | "lazy" => Algorithm::LazyGbfs,
+            "lama" => Algorithm::Lama,
             "wastar" | "wa*" => Algorithm::Wastar,
             "dfs" => Algorithm::Dfs,
-            _ => return Err(format!("unknown search `{s}` (bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs)")),
+            _ => return Err(format!("unknown search `{s}` (bfs, ucs, astar, gbfs, lazy-gbfs, lama, wastar, dfs)")),
         })
     }
 }
@@ -66,6 +72,10 @@ impl std::str::FromStr for Algorithm {
 /// How many expansions the lazy greedy search makes without a plan before it adds the
 /// landmark count (the default of [`SearchConfig::landmarks_after`]).
 pub const LANDMARKS_AFTER: u64 = 10_000;
+
+/// The weights of the anytime search's weighted A* iterations, in order; the last repeats
+/// (LAMA's).
+pub const ANYTIME_WEIGHTS: [f64; 4] = [5.0, 3.0, 2.0, 1.0];
 
 /// How to search.
 #[derive(Clone, Debug)]
@@ -106,6 +116,12 @@ pub struct SearchConfig {
     /// [`crate::ground`]): states become bit sets of facts and a duplicate one hash lookup.
     /// Same states, same plans; default on.
     pub ground: bool,
+    /// After the first plan, keep improving it until a limit: restarted weighted A* with
+    /// falling weights ([`ANYTIME_WEIGHTS`], the last repeated), each pruning paths that cost
+    /// as much as the best plan so far, with plus-one costs in the heuristic where costs
+    /// differ (LAMA's anytime loop). A search that exhausts its bounded space proves the best
+    /// plan optimal. Default off.
+    pub anytime: bool,
     /// Resource limits.
     pub limits: Limits,
     /// Call the progress callback every this many expansions (0: never).
@@ -124,6 +140,7 @@ impl Default for SearchConfig {
             landmarks_after: Some(LANDMARKS_AFTER),
             dedupe: Dedupe::Isomorphism,
             ground: true,
+            anytime: false,
             limits: Limits::default(),
             progress_every: 1000,
         }
@@ -158,11 +175,12 @@ impl SearchConfig {
 
     /// The configuration for a search and a heuristic a user may leave out: neither gives
     /// [`SearchConfig::satisficing`], or [`SearchConfig::optimal`] when `optimal`; a search
-    /// alone gets hFF if it is greedy (gbfs, lazy-gbfs, wastar), hmax if it is A*, and none
+    /// alone gets hFF if it is greedy (gbfs, lazy-gbfs, lama, wastar), hmax if it is A*, and none
     /// otherwise (bfs, ucs and dfs read none); a heuristic alone gets A* if it is admissible,
     /// lazy greedy search otherwise.
     pub fn choose(search: Option<Algorithm>, heuristic: Option<HeuristicKind>, optimal: bool) -> SearchConfig {
-        let greedy = |s: Algorithm| matches!(s, Algorithm::Gbfs | Algorithm::LazyGbfs | Algorithm::Wastar);
+        let greedy =
+            |s: Algorithm| matches!(s, Algorithm::Gbfs | Algorithm::LazyGbfs | Algorithm::Lama | Algorithm::Wastar);
         match (search, heuristic) {
             (None, None) if optimal => SearchConfig::optimal(),
             (None, None) => SearchConfig::satisficing(),
@@ -188,7 +206,7 @@ impl SearchConfig {
                 problem.rules.iter().all(|r| r.has_fixed_cost())
                     && problem.rules.windows(2).all(|w| w[0].cost == w[1].cost)
             }
-            Algorithm::Gbfs | Algorithm::LazyGbfs | Algorithm::Dfs => false,
+            Algorithm::Gbfs | Algorithm::LazyGbfs | Algorithm::Lama | Algorithm::Dfs => false,
         }
     }
 }

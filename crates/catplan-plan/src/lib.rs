@@ -83,7 +83,8 @@ pub use limits::{default_memory_ceiling_mb, LimitKind, Limits};
 pub use plan::{parse_plan, Bindings, ParsePlanError, Plan, PlanStep};
 pub use problem::{name_implied_parts, Forbid, Goal, Pin, Problem, ProblemError};
 pub use search::{
-    plan, plan_with_progress, Algorithm, PlanError, Progress, SearchConfig, SearchResult, Status, LANDMARKS_AFTER,
+    plan, plan_anytime, plan_with_progress, Algorithm, PlanError, Progress, SearchConfig, SearchResult, Status,
+    ANYTIME_WEIGHTS, LANDMARKS_AFTER,
 };
 pub use stats::Stats;
 pub use store::{Dedupe, Lookup, StateId, StateStore};

@@ -99,7 +99,7 @@ pub struct PlanArgs {
     pub problem: Option<String>,
     /// The search algorithm [default: lazy-gbfs; astar with --optimal, or with an admissible
     /// --heuristic].
-    #[arg(long, value_parser = ["bfs", "ucs", "astar", "gbfs", "lazy-gbfs", "wastar", "dfs"])]
+    #[arg(long, value_parser = ["bfs", "ucs", "astar", "gbfs", "lazy-gbfs", "lama", "wastar", "dfs"])]
     pub search: Option<String>,
     /// The heuristic [default: hff; hmax with --optimal or --search astar; bfs, ucs and dfs
     /// read none].
@@ -136,6 +136,12 @@ pub struct PlanArgs {
     /// Do not identify states up to isomorphism (compare exact ids instead).
     #[arg(long)]
     pub no_iso: bool,
+    /// After the first plan, keep finding cheaper ones until --max-time (LAMA's restarted
+    /// weighted A*, weights 5, 3, 2, 1): a line per better plan on stdout (with --json, all
+    /// plans in `plans`), --plan-out rewritten with each; the summary says whether the last
+    /// is proven optimal.
+    #[arg(long, conflicts_with = "optimal")]
+    pub anytime: bool,
     /// Stop after this many seconds (`inf`: no limit).
     #[arg(long, value_name = "SECONDS", value_parser = limit::parse_time)]
     pub max_time: Option<TimeLimit>,

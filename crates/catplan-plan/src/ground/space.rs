@@ -45,6 +45,13 @@ impl GroundSpace {
         GroundSpace { task, states, pool, relaxed }
     }
 
+    /// Forgets every stored state but the initial one (id 0), for a search that starts over.
+    pub(crate) fn restart(&mut self) {
+        self.states = StateTable::new(self.task.init.len());
+        self.states.insert(&self.task.init);
+        self.pool = self.task.values.pool.clone();
+    }
+
     /// The number of stored states.
     pub(crate) fn len(&self) -> usize {
         self.states.len()

@@ -4,6 +4,10 @@
 //! yet, and the goal's landmarks reached but no longer holding (they are needed again). Plans
 //! move items out of the way and back, so a landmark that stops holding (the robot held the
 //! vase) still counts as reached: counting only what holds now would punish progress.
+//!
+//! With orderings (LAMA's search), a landmark `f` ordered before a landmark `g` (`f` holds
+//! before every action that adds `g`: a necessary ordering, which is greedy-necessary too)
+//! is needed again while `g` is not reached and `f` does not hold, as LAMA counts.
 
 use super::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
 use crate::bits::{has_bit, set_bit};
@@ -16,14 +20,16 @@ pub(crate) struct Landmarks {
     n: usize,
     /// The landmarks the goal itself needs (required again where they stop holding).
     goal: Box<[u64]>,
+    /// Per landmark: the landmarks ordered before it (empty without orderings).
+    before: Vec<Box<[u32]>>,
 }
 
 /// Landmarks reached, one bit each.
 pub(crate) type Reached = Box<[u64]>;
 
 impl Landmarks {
-    /// The landmarks of the relaxation, if it has any.
-    pub(crate) fn new(relax: &Relaxation) -> Option<Landmarks> {
+    /// The landmarks of the relaxation, if it has any, with their orderings if `ordered`.
+    pub(crate) fn new(relax: &Relaxation, ordered: bool) -> Option<Landmarks> {
         let facts = relax.landmark_facts();
         if facts.is_empty() {
             return None;
@@ -33,10 +39,37 @@ impl Landmarks {
             number[f as usize] = i as u32;
         }
         let n = facts.len();
-        let mut landmarks = Landmarks { number, n, goal: vec![0u64; n.div_ceil(64)].into_boxed_slice() };
+        let goal = vec![0u64; n.div_ceil(64)].into_boxed_slice();
+        let mut landmarks = Landmarks { number, n, goal, before: vec![Box::new([]); n] };
         let goal: Vec<u32> = relax.goal_facts().into_iter().filter_map(|f| landmarks.index(f)).collect();
         goal.into_iter().for_each(|i| set_bit(&mut landmarks.goal, i));
+        if ordered {
+            landmarks.before = landmarks.orderings(relax);
+        }
         Some(landmarks)
+    }
+
+    /// Per landmark not holding at the start: the landmarks every action adding it needs
+    /// (necessary orderings: they hold just before it is first reached).
+    fn orderings(&self, relax: &Relaxation) -> Vec<Box<[u32]>> {
+        let start = self.holding(&relax.init_facts());
+        let mut common: Vec<Option<Vec<u32>>> = vec![None; self.n];
+        for a in 0..relax.rule_actions() {
+            for g in relax.adds(a).iter().filter_map(|&f| self.index(f)) {
+                if has_bit(&start, g) {
+                    continue;
+                }
+                let needs = relax.needs(a).iter().filter_map(|&f| self.index(f)).filter(|&f| f != g);
+                common[g as usize] = Some(match common[g as usize].take() {
+                    None => needs.collect(),
+                    Some(c) => {
+                        let here: Vec<u32> = needs.collect();
+                        c.into_iter().filter(|f| here.contains(f)).collect()
+                    }
+                });
+            }
+        }
+        common.into_iter().map(|c| c.unwrap_or_default().into_boxed_slice()).collect()
     }
 
     /// The landmark number of a relaxed fact, if it is a landmark.
@@ -70,13 +103,20 @@ impl Landmarks {
             reached.iter_mut().zip(p).for_each(|(r, &q)| *r |= q);
         }
         let unreached = self.n - reached.iter().map(|w| w.count_ones() as usize).sum::<usize>();
-        let again: usize = reached
-            .iter()
-            .zip(&now)
-            .zip(self.goal.iter())
-            .map(|((&r, &h), &g)| (r & g & !h).count_ones() as usize)
-            .sum();
+        let wanted = self.wanted(&reached);
+        let again: usize =
+            reached.iter().zip(&now).zip(wanted.iter()).map(|((&r, &h), &w)| (r & w & !h).count_ones() as usize).sum();
         (reached, (unreached + again) as f64)
+    }
+
+    /// The landmarks needed where they do not hold: the goal's, and those ordered before a
+    /// landmark not reached yet.
+    fn wanted(&self, reached: &[u64]) -> Reached {
+        let mut wanted = self.goal.clone();
+        for g in (0..self.n as u32).filter(|&g| !has_bit(reached, g)) {
+            self.before[g as usize].iter().for_each(|&f| set_bit(&mut wanted, f));
+        }
+        wanted
     }
 
     /// Whether a relaxed action adds a landmark not reached yet (LAMA's preferred operators of

@@ -153,6 +153,16 @@ impl Heuristic {
         }
     }
 
+    /// The anytime iterations estimate with plus-one costs where the rules' costs differ, as
+    /// LAMA's do ([`Relaxation::use_plus_one_costs`]); hmax keeps the costs.
+    pub(crate) fn use_plus_one_costs(&mut self) {
+        if let Heuristic::Relaxed { relax, kind } = self {
+            if *kind != RelaxedKind::Max && relax.has_varied_costs() {
+                relax.use_plus_one_costs();
+            }
+        }
+    }
+
     /// Whether [`Heuristic::evaluate`] can also estimate without negative conditions, and
     /// the estimate differs for some state.
     pub(crate) fn has_plain(&self) -> bool {

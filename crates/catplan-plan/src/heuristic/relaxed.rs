@@ -205,8 +205,10 @@ pub(crate) struct Relaxation {
     pre: Rows,
     /// Per ground action: how many preconditions it has.
     n_pre: Vec<u32>,
-    /// Per ground action: its cost.
+    /// Per ground action: the cost the heuristics count (the given one, or adapted).
     costs: ActionCosts,
+    /// Per ground action: its given cost.
+    given: ActionCosts,
     /// The effects of all ground actions, each action's in the range its [`Slot`] gives.
     add: Vec<u32>,
     /// The ground actions without preconditions.
@@ -863,6 +865,7 @@ impl Relaxation {
             pre,
             no_pre: (0..n_actions as u32).filter(|&a| n_pre[a as usize] == 0).collect(),
             n_pre,
+            given: ActionCosts::new(cost_of.clone(), first_goal),
             costs: ActionCosts::new(cost_of, first_goal),
             add: add.items,
             slots,
@@ -978,14 +981,26 @@ impl Relaxation {
     /// costs: where actions cost nothing, as elevators' boarding does, costed estimates are
     /// flat and a greedy search wanders). Auxiliary actions of split rules still cost nothing.
     pub(crate) fn use_unit_costs(&mut self) {
-        let first_goal = self.costs.first_goal;
+        self.adapt_costs(|_| 1.0);
+    }
+
+    /// Counts every rule's ground action as its given cost plus one (LAMA's plus-one costs
+    /// for its anytime iterations: actions that cost nothing still count, so estimates are
+    /// not flat, and costly ones count more). Auxiliary actions of split rules cost nothing.
+    pub(crate) fn use_plus_one_costs(&mut self) {
+        self.adapt_costs(|c| c + 1.0);
+    }
+
+    /// Sets every rule's ground action's cost to `adapt` of its given cost.
+    fn adapt_costs(&mut self, adapt: impl Fn(f64) -> f64) {
+        let first_goal = self.given.first_goal;
         let each = (0..self.n_pre.len())
             .map(|a| {
                 let aux = self.adds(a).first().is_some_and(|&f| self.auxiliary[f as usize]);
                 if a >= first_goal || aux {
                     0.0
                 } else {
-                    1.0
+                    adapt(self.given.of(a))
                 }
             })
             .collect();
@@ -994,7 +1009,7 @@ impl Relaxation {
 
     /// Whether the rules' ground actions cost different amounts (zero included).
     pub(crate) fn has_varied_costs(&self) -> bool {
-        self.costs.same != Some(1.0)
+        self.given.same != Some(1.0)
     }
 
     /// Whether some negative condition is part of the relaxation ([`negation`]).
@@ -1109,6 +1124,16 @@ impl Relaxation {
             f != self.goal_fact && !negated.contains(&f) && !self.always[f as usize] && !self.auxiliary[f as usize]
         });
         out
+    }
+
+    /// The facts a ground action needs.
+    pub(crate) fn needs(&self, a: usize) -> &[u32] {
+        self.pre.row(a)
+    }
+
+    /// The number of the rules' ground actions (the goal's actions follow them).
+    pub(crate) fn rule_actions(&self) -> usize {
+        self.costs.first_goal
     }
 
     /// The facts a ground action adds.

@@ -12,6 +12,10 @@
 //! landmark count to the first estimate and prefers successors that reach a new landmark
 //! ([`SearchConfig::landmarks_after`](super::SearchConfig::landmarks_after)).
 //!
+//! LAMA's search ([`Algorithm::Lama`]) counts the landmarks from the start, with their
+//! orderings, as an estimate of its own: its queue and its preferred queue (successors that
+//! reach a landmark not reached yet) take turns with the relaxed plan's.
+//!
 //! Where the start state has [`DIRECTED_FROM`] matches or more (no ground form), an expanded
 //! state queues only its preferred successors, found from the relaxed plan's actions
 //! ([`super::directed`]), and one entry for all its successors at its estimate, which
@@ -19,7 +23,7 @@
 //! moves per state the preferred queue leads past.
 
 use super::directed::DIRECTED_FROM;
-use super::{Engine, Outcome};
+use super::{Algorithm, Engine, Outcome};
 use crate::store::{Lookup, StateId};
 use catplan_core::Part;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -125,12 +129,13 @@ pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
     if e.is_goal(0) {
         return Outcome::Solved(0);
     }
+    let lm_queue = e.config.algorithm == Algorithm::Lama && e.start_landmarks();
     let mut ops: Vec<Op> = Vec::new();
-    let mut q = Queues::new(1 + plain as usize, use_pref);
+    let mut q = Queues::new(1 + plain as usize + lm_queue as usize, use_pref);
     let directed = use_pref && e.has_matches(0, DIRECTED_FROM);
     // The estimates of the states whose successors an `ALL` entry stands for.
     let mut all_h: FxHashMap<StateId, Vec<f64>> = FxHashMap::default();
-    let mut x = Expansion { plain, directed, ops: &mut ops, q: &mut q, all_h: &mut all_h };
+    let mut x = Expansion { plain, lm_queue, directed, ops: &mut ops, q: &mut q, all_h: &mut all_h };
     if !x.expand(e, 0) {
         return Outcome::Unsolvable;
     }
@@ -162,6 +167,8 @@ pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
 /// What an expansion queues into.
 struct Expansion<'a> {
     plain: bool,
+    /// Whether the landmark count is an estimate of its own (LAMA's search).
+    lm_queue: bool,
     directed: bool,
     ops: &'a mut Vec<Op>,
     q: &'a mut Queues,
@@ -185,8 +192,11 @@ impl Expansion<'_> {
         } else {
             vec![ev.h]
         };
-        let landmarks = e.config.landmarks_after.is_some_and(|n| e.stats.expanded >= n) && e.start_landmarks();
-        if landmarks {
+        let landmarks =
+            self.lm_queue || e.config.landmarks_after.is_some_and(|n| e.stats.expanded >= n) && e.start_landmarks();
+        if self.lm_queue {
+            hs.push(e.evaluate_landmarks(id));
+        } else if landmarks {
             hs[0] += e.evaluate_landmarks(id);
         }
         e.nodes[id as usize].closed = true;

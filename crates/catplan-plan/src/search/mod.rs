@@ -8,6 +8,7 @@
 //! state, carrying each stored match over to the replayed state by an isomorphism where the
 //! stored state was reached along another path.
 
+mod anytime;
 mod best_first;
 mod bfs;
 mod dfs;
@@ -32,7 +33,7 @@ use rustc_hash::FxHashSet;
 use std::borrow::Cow;
 use std::sync::Arc;
 
-pub use crate::config::{Algorithm, SearchConfig, LANDMARKS_AFTER};
+pub use crate::config::{Algorithm, SearchConfig, ANYTIME_WEIGHTS, LANDMARKS_AFTER};
 pub(crate) use crate::outcome::fill_times;
 pub use crate::outcome::{PlanError, Progress, SearchResult, Status};
 
@@ -54,21 +55,38 @@ pub fn plan_with_progress(
     config: &SearchConfig,
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<SearchResult, PlanError> {
-    let mut result = search(problem, config, progress)?;
+    plan_anytime(problem, config, progress, &mut |_, _| {})
+}
+
+/// Searches for a plan as [`plan_with_progress`], calling `improved` with each plan found
+/// and the seconds since the start: the first, and with [`SearchConfig::anytime`] each
+/// cheaper one after it. The result holds the cheapest.
+///
+/// # Errors
+/// As [`plan`].
+pub fn plan_anytime(
+    problem: &Problem,
+    config: &SearchConfig,
+    progress: &mut dyn FnMut(&Progress),
+    improved: &mut dyn FnMut(&Plan, f64),
+) -> Result<SearchResult, PlanError> {
+    let mut result = search(problem, config, progress, improved)?;
     // A plan of no steps (the goal holds at the start) is optimal whatever the search.
-    result.optimal = result.solved() && (result.steps.is_empty() || config.proves_optimal(problem));
+    let proven = result.steps.is_empty() || result.optimal || config.proves_optimal(problem);
+    result.optimal = result.solved() && proven;
     Ok(result)
 }
 
-/// [`plan_with_progress`] without the optimality claim.
+/// [`plan_anytime`] without the optimality claim of the searches that prove it by design.
 fn search(
     problem: &Problem,
     config: &SearchConfig,
     progress: &mut dyn FnMut(&Progress),
+    improved: &mut dyn FnMut(&Plan, f64),
 ) -> Result<SearchResult, PlanError> {
     problem.check()?;
     if config.algorithm == Algorithm::Dfs {
-        return dfs::search(problem, config, progress);
+        return reported(dfs::search(problem, config, progress), improved);
     }
     let heuristic = match config.algorithm {
         Algorithm::Bfs | Algorithm::Ucs => HeuristicKind::Blind,
@@ -79,10 +97,10 @@ fn search(
     if heuristic == HeuristicKind::Blind {
         let mut ground = ground_task(problem, config, heuristic, deadline);
         if let (Some(task), Algorithm::Bfs) = (&ground, config.algorithm) {
-            return crate::ground::bfs(problem, config, task, budget, progress);
+            return reported(crate::ground::bfs(problem, config, task, budget, progress), improved);
         }
         let engine = Engine::new(problem, config, heuristic, &mut || ground.take(), budget, progress)?;
-        return run(engine);
+        return run(engine, improved);
     }
     // Ground the problem on a second thread while the relaxation is built on this one.
     std::thread::scope(|scope| {
@@ -95,12 +113,26 @@ fn search(
             _ => ground_task(problem, config, heuristic, deadline),
         };
         let engine = Engine::new(problem, config, heuristic, &mut join, budget, progress)?;
-        run(engine)
+        run(engine, improved)
     })
 }
 
-/// Runs the search the engine was made for and turns its outcome into a result.
-fn run(mut engine: Engine<'_, '_>) -> Result<SearchResult, PlanError> {
+/// Calls `improved` with a search's plan, if it found one.
+fn reported(
+    result: Result<SearchResult, PlanError>,
+    improved: &mut dyn FnMut(&Plan, f64),
+) -> Result<SearchResult, PlanError> {
+    if let Ok(r) = &result {
+        if let Some(plan) = r.plan() {
+            improved(&plan, r.stats.time_secs);
+        }
+    }
+    result
+}
+
+/// Runs the search the engine was made for (then, with [`SearchConfig::anytime`], improves
+/// its plan) and turns its outcome into a result.
+fn run(mut engine: Engine<'_, '_>, improved: &mut dyn FnMut(&Plan, f64)) -> Result<SearchResult, PlanError> {
     let config = engine.config;
     if engine.init_avoided() {
         engine.stats.dead_ends += 1;
@@ -108,10 +140,17 @@ fn run(mut engine: Engine<'_, '_>) -> Result<SearchResult, PlanError> {
     }
     let outcome = match config.algorithm {
         Algorithm::Bfs => bfs::search(&mut engine),
-        Algorithm::LazyGbfs => lazy::search(&mut engine),
+        Algorithm::LazyGbfs | Algorithm::Lama => lazy::search(&mut engine),
         a => best_first::search(&mut engine, a),
     };
-    engine.finish(outcome)
+    let Outcome::Solved(id) = outcome else { return engine.finish(outcome) };
+    let first = engine.extract(id)?;
+    improved(&first, engine.budget.elapsed().as_secs_f64());
+    if !config.anytime || config.proves_optimal(engine.problem) {
+        return engine.finish_with(Status::Solved, None, Some(first), false);
+    }
+    let done = anytime::improve(&mut engine, first, improved)?;
+    engine.finish_with(Status::Solved, done.limit, Some(done.best), done.proven)
 }
 
 /// The problem's ground form, where the search can run on it: asked for, states identified
@@ -195,6 +234,10 @@ pub(crate) struct Engine<'p, 'c> {
     pending_limit: Option<LimitKind>,
     /// The searches of directed successors by rule and bound parts ([`directed`]).
     directed: directed::Plans,
+    /// The weight of weighted A* (the configuration's, or the anytime iteration's).
+    pub(crate) weight: f64,
+    /// Paths that cost this much or more are not followed (the anytime search's best plan).
+    pub(crate) bound: f64,
 }
 
 impl<'p, 'c> Engine<'p, 'c> {
@@ -211,7 +254,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         let pinned = problem.identifying_labels();
         let init = keep_labels(&problem.init, &pinned);
         let mut heuristic = Heuristic::new(heuristic, problem, &init, budget.deadline());
-        if matches!(config.algorithm, Algorithm::Gbfs | Algorithm::LazyGbfs) {
+        if matches!(config.algorithm, Algorithm::Gbfs | Algorithm::LazyGbfs | Algorithm::Lama) {
             heuristic.use_unit_costs();
         }
         let mut store = StateStore::new(config.dedupe).with_rigid_seed(&init, &problem.rules);
@@ -255,7 +298,30 @@ impl<'p, 'c> Engine<'p, 'c> {
             min_cost: problem.min_cost(),
             pending_limit: None,
             directed: directed::Plans::default(),
+            weight: config.weight,
+            bound: f64::INFINITY,
         })
+    }
+
+    /// Forgets every state but the initial one, for a search that starts over with weight
+    /// `weight`, following only paths cheaper than `bound`.
+    pub(crate) fn restart(&mut self, bound: f64, weight: f64) {
+        let init = self.store.get(0).clone();
+        let mut store = StateStore::new(self.config.dedupe).with_rigid_seed(&init, &self.problem.rules);
+        store.insert(init);
+        let old = std::mem::replace(&mut self.store, store);
+        self.nodes.truncate(1);
+        self.nodes[0].h = f64::NAN;
+        self.nodes[0].closed = false;
+        self.facts.truncate(1);
+        self.reached = vec![None];
+        if let Some(g) = &mut self.ground {
+            g.restart();
+        }
+        self.pending_limit = None;
+        (self.bound, self.weight) = (bound, weight);
+        // (Freeing the states of the last search takes time nobody waits for.)
+        let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(old));
     }
 
     /// Whether the initial state contains an avoided pattern (no plan can start there).
@@ -484,7 +550,8 @@ impl<'p, 'c> Engine<'p, 'c> {
     /// Starts counting landmarks (once): finds them in the relaxation. Whether there are any.
     pub(crate) fn start_landmarks(&mut self) -> bool {
         if self.landmarks.is_none() {
-            self.landmarks = self.heuristic.relaxation().and_then(Landmarks::new);
+            let ordered = self.config.algorithm == Algorithm::Lama;
+            self.landmarks = self.heuristic.relaxation().and_then(|r| Landmarks::new(r, ordered));
             self.stats.landmarks = self.landmarks.as_ref().map(|l| l.len() as u64);
         }
         self.landmarks.is_some()
@@ -522,12 +589,24 @@ impl<'p, 'c> Engine<'p, 'c> {
     }
 
     /// Turns the loop's outcome into a result: extracts and replays the plan, fills the stats.
-    fn finish(mut self, outcome: Outcome) -> Result<SearchResult, PlanError> {
+    fn finish(self, outcome: Outcome) -> Result<SearchResult, PlanError> {
         let (status, limit, plan) = match outcome {
             Outcome::Solved(id) => (Status::Solved, None, Some(self.extract(id)?)),
             Outcome::Unsolvable => (Status::Unsolvable, None, None),
             Outcome::Limit(k) => (Status::Limit, Some(k), None),
         };
+        self.finish_with(status, limit, plan, false)
+    }
+
+    /// The result of a search that ended with `status` (and `limit`), `plan` when solved,
+    /// `proven` if the search proved it optimal; fills the stats.
+    fn finish_with(
+        mut self,
+        status: Status,
+        limit: Option<LimitKind>,
+        plan: Option<Plan>,
+        proven: bool,
+    ) -> Result<SearchResult, PlanError> {
         self.stats.stored = self.n_stored() as u64;
         let c = self.store.counters();
         self.stats.iso_tests = c.iso_tests;
@@ -540,7 +619,9 @@ impl<'p, 'c> Engine<'p, 'c> {
         let garbage = (self.store, self.nodes, self.facts, self.ground, self.reached);
         // (If no thread can be started, the closure and the states are dropped right here.)
         let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
-        Ok(SearchResult::new(status, limit, plan, self.stats))
+        let mut result = SearchResult::new(status, limit, plan, self.stats);
+        result.optimal = proven;
+        Ok(result)
     }
 
     /// Reads the plan off the parent records and replays it from the labelled initial state.

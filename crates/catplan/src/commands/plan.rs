@@ -5,7 +5,7 @@ use crate::cli::PlanArgs;
 use crate::failure::Failure;
 use crate::output::emit;
 use catplan_lang::{to_plan_problem, ItemKind, Loaded, ProblemDecl};
-use catplan_plan::{Dedupe, LimitKind, Limits, Problem, SearchConfig, SearchResult, Status};
+use catplan_plan::{Dedupe, LimitKind, Limits, Plan, Problem, SearchConfig, SearchResult, Status};
 use serde_json::json;
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -20,12 +20,14 @@ pub fn run(a: &PlanArgs) -> Result<(), Failure> {
     let decl = find_problem(&loaded, file, a.problem.as_deref(), a.json)?;
     let problem = to_plan_problem(&loaded.module, decl).map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
     let config = search_config(a)?;
-    let result = search(&problem, &config).map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
+    let mut found = Improvements::new(a, &plan_text);
+    let result = search(&problem, &config, &mut |p, t| found.add(p, t))
+        .map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
     if let Some(path) = &a.report {
         emit(Some(path), &crate::report::render_html(&loaded.module, decl, &problem, &result))?;
     }
     let text = result.plan().map(|p| plan_text(&p));
-    report(a, &config, &problem, &result, text)
+    report(a, &config, &problem, &result, text, found.finish()?)
 }
 
 /// Plans a PDDL task; the plan prints (and `--plan-out` writes) in IPC form with PDDL names.
@@ -35,9 +37,50 @@ fn run_pddl(a: &PlanArgs, domain: &str, problem_file: &str) -> Result<(), Failur
     }
     let task = load_pddl(domain, problem_file, a.json)?;
     let config = search_config(a)?;
-    let result = search(&task.problem, &config).map_err(|e| input_error(a.json, format!("{problem_file}: {e}")))?;
+    let ipc = |p: &Plan| task.ipc_plan(&p.steps);
+    let mut found = Improvements::new(a, &ipc);
+    let result = search(&task.problem, &config, &mut |p, t| found.add(p, t))
+        .map_err(|e| input_error(a.json, format!("{problem_file}: {e}")))?;
     let text = result.solved().then(|| task.ipc_plan(&result.steps));
-    report(a, &config, &task.problem, &result, text)
+    report(a, &config, &task.problem, &result, text, found.finish()?)
+}
+
+/// The plans `--anytime` finds, each reported as it comes: a comment line on stdout (not
+/// with `--json`) and `--plan-out` rewritten with it; kept for the JSON's `plans`.
+struct Improvements<'a> {
+    args: &'a PlanArgs,
+    text: &'a dyn Fn(&Plan) -> String,
+    plans: Vec<serde_json::Value>,
+    error: Option<Failure>,
+}
+
+impl<'a> Improvements<'a> {
+    fn new(args: &'a PlanArgs, text: &'a dyn Fn(&Plan) -> String) -> Improvements<'a> {
+        Improvements { args, text, plans: Vec::new(), error: None }
+    }
+
+    /// Reports a plan found `secs` seconds into the search (only with `--anytime`).
+    fn add(&mut self, plan: &Plan, secs: f64) {
+        if !self.args.anytime {
+            return;
+        }
+        let text = (self.text)(plan);
+        let n = plan.steps.len();
+        if !self.args.json {
+            emit(None, &format!("; plan {}: cost {}, {n} steps, {secs:.2} s\n", self.plans.len() + 1, plan.cost)).ok();
+        }
+        if let Some(path) = &self.args.plan_out {
+            if let Err(e) = emit(Some(path), &text) {
+                self.error.get_or_insert(e);
+            }
+        }
+        self.plans.push(json!({"cost": plan.cost, "steps": n, "secs": secs, "plan": text}));
+    }
+
+    /// The plans found, or the first error writing one.
+    fn finish(self) -> Result<Vec<serde_json::Value>, Failure> {
+        self.error.map_or(Ok(self.plans), Err)
+    }
 }
 
 /// Reads and translates a PDDL domain and problem, rendering errors at their place.
@@ -87,6 +130,7 @@ fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
     c.ground = !a.no_ground;
     c.landmarks_after = (!a.no_landmarks).then_some(a.landmarks_after);
     c.dedupe = if a.no_iso { Dedupe::Exact } else { Dedupe::Isomorphism };
+    c.anytime = a.anytime;
     let cancel = Arc::new(AtomicBool::new(false));
     let flag = cancel.clone();
     // Ctrl-C asks the search to stop; it then returns its statistics like any other limit.
@@ -102,23 +146,33 @@ fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
     Ok(c)
 }
 
-/// Runs the search, with a progress line on stderr when it is a terminal.
-pub(crate) fn search(problem: &Problem, config: &SearchConfig) -> Result<SearchResult, catplan_plan::PlanError> {
+/// Runs the search, with a progress line on stderr when it is a terminal, calling `improved`
+/// with each plan found.
+pub(crate) fn search(
+    problem: &Problem,
+    config: &SearchConfig,
+    improved: &mut dyn FnMut(&Plan, f64),
+) -> Result<SearchResult, catplan_plan::PlanError> {
     if !std::io::stderr().is_terminal() {
-        return catplan_plan::plan(problem, config);
+        return catplan_plan::plan_anytime(problem, config, &mut |_| {}, improved);
     }
     // At most ten lines a second: the ground form expands millions of states a second.
     let mut last = f64::NEG_INFINITY;
-    let result = catplan_plan::plan_with_progress(problem, config, &mut |p| {
-        if p.elapsed_secs - last < 0.1 {
-            return;
-        }
-        last = p.elapsed_secs;
-        eprint!(
-            "\r{:.1}s: expanded {}, generated {}, stored {}, open {}, g {} h {}   ",
-            p.elapsed_secs, p.expanded, p.generated, p.stored, p.open, p.g, p.h
-        );
-    });
+    let result = catplan_plan::plan_anytime(
+        problem,
+        config,
+        &mut |p| {
+            if p.elapsed_secs - last < 0.1 {
+                return;
+            }
+            last = p.elapsed_secs;
+            eprint!(
+                "\r{:.1}s: expanded {}, generated {}, stored {}, open {}, g {} h {}   ",
+                p.elapsed_secs, p.expanded, p.generated, p.stored, p.open, p.g, p.h
+            );
+        },
+        improved,
+    );
     eprint!("\r\x1b[K");
     result
 }
@@ -131,6 +185,7 @@ fn report(
     problem: &Problem,
     r: &SearchResult,
     text: Option<String>,
+    plans: Vec<serde_json::Value>,
 ) -> Result<(), Failure> {
     if let (Some(path), Some(text)) = (&a.plan_out, &text) {
         emit(Some(path), text)?;
@@ -140,6 +195,9 @@ fn report(
         v["search"] = json!({"algorithm": config.algorithm.name(), "heuristic": config.heuristic.name()});
         if a.pddl.is_some() {
             v["ipc"] = json!(text);
+        }
+        if a.anytime {
+            v["plans"] = json!(plans);
         }
         emit(None, &format!("{v}\n"))?;
     } else {
