@@ -129,10 +129,12 @@ fn elevators() -> (PddlTask, PathBuf, PathBuf) {
 fn a_limit_stops_the_anytime_search_with_its_best_plan_not_proven() {
     let (task, d, p) = elevators();
     let mut c = config(Algorithm::Lama, true, 300);
-    c.limits.max_states = Some(20_000);
+    // (The first plan takes 732 states; each iteration stops at 3,000.)
+    c.limits.max_states = Some(3_000);
     let (r, found) = run(&task, &c);
     check_plans(&task, &r, &found, (&d, &p), "elevators p01");
-    assert!(!r.optimal, "20,000 states do not prove this plan optimal");
+    assert!(found.len() >= 2, "the first plan is improved: {:?}", found.iter().map(|p| p.cost).collect::<Vec<_>>());
+    assert!(!r.optimal, "3,000 states do not prove this plan optimal");
     assert_eq!(r.limit, Some(LimitKind::States), "the limit that ended the improving");
 }
 

@@ -10,7 +10,7 @@
 //! is needed again while `g` is not reached and `f` does not hold, as LAMA counts.
 
 use super::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
-use crate::bits::{has_bit, set_bit};
+use crate::bits::{has_bit, ones, set_bit};
 
 /// The landmarks of a problem, numbered, with what the count needs of them.
 #[derive(Clone, Debug)]
@@ -22,6 +22,8 @@ pub(crate) struct Landmarks {
     goal: Box<[u64]>,
     /// Per landmark: the landmarks ordered before it (empty without orderings).
     before: Vec<Box<[u32]>>,
+    /// Per landmark: what it counts, if not one (plus-one costs).
+    weight: Option<Vec<f64>>,
 }
 
 /// Landmarks reached, one bit each.
@@ -40,13 +42,30 @@ impl Landmarks {
         }
         let n = facts.len();
         let goal = vec![0u64; n.div_ceil(64)].into_boxed_slice();
-        let mut landmarks = Landmarks { number, n, goal, before: vec![Box::new([]); n] };
+        let mut landmarks = Landmarks { number, n, goal, before: vec![Box::new([]); n], weight: None };
         let goal: Vec<u32> = relax.goal_facts().into_iter().filter_map(|f| landmarks.index(f)).collect();
         goal.into_iter().for_each(|i| set_bit(&mut landmarks.goal, i));
         if ordered {
             landmarks.before = landmarks.orderings(relax);
         }
         Some(landmarks)
+    }
+
+    /// Counts each landmark as its cheapest achiever's given cost plus one where the rules'
+    /// costs differ (LAMA's plus-one costs), instead of one.
+    pub(crate) fn use_plus_one_costs(&mut self, relax: &Relaxation) {
+        if !relax.has_varied_costs() {
+            return;
+        }
+        let mut weight = vec![f64::INFINITY; self.n];
+        for a in 0..relax.rule_actions() {
+            for i in relax.adds(a).iter().filter_map(|&f| self.index(f)) {
+                weight[i as usize] = weight[i as usize].min(relax.given_cost(a) + 1.0);
+            }
+        }
+        // (A landmark that holds at the start may have no achiever: it counts one.)
+        weight.iter_mut().filter(|w| w.is_infinite()).for_each(|w| *w = 1.0);
+        self.weight = Some(weight);
     }
 
     /// Per landmark not holding at the start: the landmarks every action adding it needs
@@ -102,11 +121,18 @@ impl Landmarks {
         if let Some(p) = parent {
             reached.iter_mut().zip(p).for_each(|(r, &q)| *r |= q);
         }
-        let unreached = self.n - reached.iter().map(|w| w.count_ones() as usize).sum::<usize>();
         let wanted = self.wanted(&reached);
-        let again: usize =
-            reached.iter().zip(&now).zip(wanted.iter()).map(|((&r, &h), &w)| (r & w & !h).count_ones() as usize).sum();
-        (reached, (unreached + again) as f64)
+        // The landmarks counted: those not reached, and those needed again.
+        let mut counted: Vec<u64> =
+            reached.iter().zip(&now).zip(wanted.iter()).map(|((&r, &h), &w)| !r | (r & w & !h)).collect();
+        if let (Some(last), rest @ 1..) = (counted.last_mut(), self.n % 64) {
+            *last &= (1u64 << rest) - 1;
+        }
+        let h = match &self.weight {
+            None => counted.iter().map(|w| f64::from(w.count_ones())).sum(),
+            Some(weight) => ones(&counted).map(|i| weight[i]).sum(),
+        };
+        (reached, h)
     }
 
     /// The landmarks needed where they do not hold: the goal's, and those ordered before a

@@ -1131,6 +1131,11 @@ impl Relaxation {
         self.pre.row(a)
     }
 
+    /// The given cost of a ground action (before unit or plus-one costs).
+    pub(crate) fn given_cost(&self, a: usize) -> f64 {
+        self.given.of(a)
+    }
+
     /// The number of the rules' ground actions (the goal's actions follow them).
     pub(crate) fn rule_actions(&self) -> usize {
         self.costs.first_goal

@@ -1,12 +1,13 @@
 //! LAMA's anytime loop ([`SearchConfig::anytime`](super::SearchConfig::anytime)): after the
-//! first plan, weighted A* starts over from the initial state with falling weights
+//! first plan, lazy weighted A* ([`lazy`], with the relaxed plan's and the landmarks' queues
+//! and preferred operators) starts over from the initial state with falling weights
 //! ([`ANYTIME_WEIGHTS`], the last repeated), each following only paths cheaper than the best
-//! plan so far, with plus-one costs in the heuristic where the rules' costs differ. Each plan
+//! plan so far, with plus-one costs in the estimates where the rules' costs differ. Each plan
 //! found is cheaper than the one before. A search that runs out of states shows that no
 //! cheaper plan exists: the best one is then optimal (whatever the weight, since only the
 //! bound prunes and cheaper paths reopen states).
 
-use super::{best_first, Algorithm, Engine, Outcome};
+use super::{lazy, Engine, Outcome};
 use crate::config::ANYTIME_WEIGHTS;
 use crate::limits::LimitKind;
 use crate::outcome::PlanError;
@@ -28,15 +29,15 @@ pub(crate) fn improve(
     improved: &mut dyn FnMut(&Plan, f64),
 ) -> Result<Improved, PlanError> {
     let mut best = first;
-    e.heuristic.use_plus_one_costs();
+    e.use_plus_one_costs();
     let last = ANYTIME_WEIGHTS[ANYTIME_WEIGHTS.len() - 1];
     let mut weights = ANYTIME_WEIGHTS.into_iter();
     loop {
         if best.steps.is_empty() {
             return Ok(Improved { best, proven: true, limit: None });
         }
-        e.restart(best.cost, weights.next().unwrap_or(last));
-        match best_first::search(e, Algorithm::Wastar) {
+        e.restart(best.cost);
+        match lazy::search(e, Some(weights.next().unwrap_or(last))) {
             Outcome::Solved(id) => {
                 let plan = e.extract(id)?;
                 if plan.cost >= best.cost {

@@ -40,7 +40,7 @@ impl Ord for Entry {
 }
 
 pub(crate) fn search(e: &mut Engine<'_, '_>, alg: Algorithm) -> Outcome {
-    let w = e.weight;
+    let w = e.config.weight;
     let greedy = alg == Algorithm::Gbfs;
     let f_of = |g: f64, h: f64| match alg {
         Algorithm::Ucs => g,
@@ -110,9 +110,6 @@ pub(crate) fn search(e: &mut Engine<'_, '_>, alg: Algorithm) -> Outcome {
                     c
                 }
             };
-            if g >= e.bound {
-                continue;
-            }
             let h = e.evaluate(c, false).h;
             if !h.is_finite() {
                 e.stats.dead_ends += 1;

@@ -16,6 +16,13 @@
 //! orderings, as an estimate of its own: its queue and its preferred queue (successors that
 //! reach a landmark not reached yet) take turns with the relaxed plan's.
 //!
+//! With a weight `w` (the anytime search's iterations, as LAMA's lazy weighted A*) a
+//! successor is queued at `g + w·h`, `g` its path's cost and `h` its parent's estimates; the
+//! landmark count is an estimate of its own whenever there are landmarks; paths that cost the
+//! engine's bound or more are not followed, and a state reached again more cheaply is
+//! expanded again, so a search that runs out of queued successors proves that no plan cheaper
+//! than the bound exists.
+//!
 //! Where the start state has [`DIRECTED_FROM`] matches or more (no ground form), an expanded
 //! state queues only its preferred successors, found from the relaxed plan's actions
 //! ([`super::directed`]), and one entry for all its successors at its estimate, which
@@ -123,19 +130,21 @@ impl Queues {
     }
 }
 
-pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
+/// Lazy greedy best-first search, or (with `weight`) lazy weighted A* bounded by the engine's
+/// bound.
+pub(crate) fn search(e: &mut Engine<'_, '_>, weight: Option<f64>) -> Outcome {
     let use_pref = e.config.preferred_operators && e.config.heuristic.has_preferred();
     let plain = e.config.alternate && e.heuristic.has_plain();
     if e.is_goal(0) {
         return Outcome::Solved(0);
     }
-    let lm_queue = e.config.algorithm == Algorithm::Lama && e.start_landmarks();
+    let lm_queue = (e.config.algorithm == Algorithm::Lama || weight.is_some()) && e.start_landmarks();
     let mut ops: Vec<Op> = Vec::new();
     let mut q = Queues::new(1 + plain as usize + lm_queue as usize, use_pref);
     let directed = use_pref && e.has_matches(0, DIRECTED_FROM);
     // The estimates of the states whose successors an `ALL` entry stands for.
     let mut all_h: FxHashMap<StateId, Vec<f64>> = FxHashMap::default();
-    let mut x = Expansion { plain, lm_queue, directed, ops: &mut ops, q: &mut q, all_h: &mut all_h };
+    let mut x = Expansion { plain, lm_queue, weight, directed, ops: &mut ops, q: &mut q, all_h: &mut all_h };
     if !x.expand(e, 0) {
         return Outcome::Unsolvable;
     }
@@ -155,8 +164,7 @@ pub(crate) fn search(e: &mut Engine<'_, '_>) -> Outcome {
             continue;
         }
         let Some(child) = e.apply(parent, rule, images) else { continue };
-        let (lookup, ..) = e.insert(parent, child);
-        let Lookup::New(c) = lookup else { continue };
+        let Some(c) = x.store(e, parent, child) else { continue };
         if e.is_goal(c) {
             return Outcome::Solved(c);
         }
@@ -169,6 +177,8 @@ struct Expansion<'a> {
     plain: bool,
     /// Whether the landmark count is an estimate of its own (LAMA's search).
     lm_queue: bool,
+    /// The weight of weighted A*; `None`: greedy.
+    weight: Option<f64>,
     directed: bool,
     ops: &'a mut Vec<Op>,
     q: &'a mut Queues,
@@ -176,6 +186,26 @@ struct Expansion<'a> {
 }
 
 impl Expansion<'_> {
+    /// Stores a successor taken from the queue; the state to expand: a new one (greedy), or
+    /// with a weight one reached more cheaply than before, on a path cheaper than the bound.
+    fn store(&mut self, e: &mut Engine<'_, '_>, parent: StateId, child: super::Child) -> Option<StateId> {
+        let (lookup, g, images, rule) = e.insert(parent, child);
+        let c = match lookup {
+            Lookup::New(c) => c,
+            Lookup::Duplicate { id, .. } if self.weight.is_some() => {
+                let old = &e.nodes[id as usize];
+                if g >= old.g || old.h.is_infinite() {
+                    return None;
+                }
+                e.stats.reopened += u64::from(old.closed);
+                e.relink(id, parent, rule, images, g);
+                id
+            }
+            Lookup::Duplicate { .. } => return None,
+        };
+        (g < e.bound).then_some(c)
+    }
+
     /// Evaluates a state and queues its successors (directed: its preferred ones and an
     /// [`ALL`] entry); `false` if it is a dead end.
     fn expand(&mut self, e: &mut Engine<'_, '_>, id: StateId) -> bool {
@@ -205,9 +235,9 @@ impl Expansion<'_> {
         self.q.progress(&hs);
         if self.directed {
             for (rule, images) in e.directed_matches(id, &preferred) {
-                self.queue(id, rule, images, &hs, true);
+                self.queue(e, id, rule, images, &hs, true);
             }
-            self.queue(id, ALL, Box::new([]), &hs, false);
+            self.queue(e, id, ALL, Box::new([]), &hs, false);
             self.all_h.insert(id, hs);
             return true;
         }
@@ -215,7 +245,7 @@ impl Expansion<'_> {
             let is_pref = self.q.use_pref
                 && (e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a))
                     || landmarks && e.reaches_new_landmark(id, rule, &images));
-            self.queue(id, rule, images, &hs, is_pref);
+            self.queue(e, id, rule, images, &hs, is_pref);
         }
         true
     }
@@ -224,14 +254,29 @@ impl Expansion<'_> {
     fn queue_all(&mut self, e: &mut Engine<'_, '_>, parent: StateId) {
         let hs = self.all_h.remove(&parent).unwrap_or_default();
         for (rule, images) in e.matches_until_limit(parent) {
-            self.queue(parent, rule, images, &hs, false);
+            self.queue(e, parent, rule, images, &hs, false);
         }
     }
 
-    /// Queues one successor.
-    fn queue(&mut self, parent: StateId, rule: usize, images: Box<[Part]>, hs: &[f64], preferred: bool) {
+    /// Queues one successor at its parent's estimates `hs` (with a weight, at `g + w·h`).
+    fn queue(
+        &mut self,
+        e: &Engine<'_, '_>,
+        parent: StateId,
+        rule: usize,
+        images: Box<[Part]>,
+        hs: &[f64],
+        preferred: bool,
+    ) {
         let seq = self.ops.len() as u64;
+        let g = match self.weight {
+            Some(_) if rule != ALL => e.nodes[parent as usize].g + e.step_cost(rule, &images),
+            _ => e.nodes[parent as usize].g,
+        };
         self.ops.push(Op { parent, rule, images, done: false });
-        self.q.push(hs, seq, preferred);
+        match self.weight {
+            None => self.q.push(hs, seq, preferred),
+            Some(w) => self.q.push(&hs.iter().map(|h| g + w * h).collect::<Vec<f64>>(), seq, preferred),
+        }
     }
 }

@@ -140,7 +140,7 @@ fn run(mut engine: Engine<'_, '_>, improved: &mut dyn FnMut(&Plan, f64)) -> Resu
     }
     let outcome = match config.algorithm {
         Algorithm::Bfs => bfs::search(&mut engine),
-        Algorithm::LazyGbfs | Algorithm::Lama => lazy::search(&mut engine),
+        Algorithm::LazyGbfs | Algorithm::Lama => lazy::search(&mut engine, None),
         a => best_first::search(&mut engine, a),
     };
     let Outcome::Solved(id) = outcome else { return engine.finish(outcome) };
@@ -234,8 +234,6 @@ pub(crate) struct Engine<'p, 'c> {
     pending_limit: Option<LimitKind>,
     /// The searches of directed successors by rule and bound parts ([`directed`]).
     directed: directed::Plans,
-    /// The weight of weighted A* (the configuration's, or the anytime iteration's).
-    pub(crate) weight: f64,
     /// Paths that cost this much or more are not followed (the anytime search's best plan).
     pub(crate) bound: f64,
 }
@@ -298,14 +296,13 @@ impl<'p, 'c> Engine<'p, 'c> {
             min_cost: problem.min_cost(),
             pending_limit: None,
             directed: directed::Plans::default(),
-            weight: config.weight,
             bound: f64::INFINITY,
         })
     }
 
-    /// Forgets every state but the initial one, for a search that starts over with weight
-    /// `weight`, following only paths cheaper than `bound`.
-    pub(crate) fn restart(&mut self, bound: f64, weight: f64) {
+    /// Forgets every state but the initial one, for a search that starts over following only
+    /// paths cheaper than `bound`.
+    pub(crate) fn restart(&mut self, bound: f64) {
         let init = self.store.get(0).clone();
         let mut store = StateStore::new(self.config.dedupe).with_rigid_seed(&init, &self.problem.rules);
         store.insert(init);
@@ -319,7 +316,7 @@ impl<'p, 'c> Engine<'p, 'c> {
             g.restart();
         }
         self.pending_limit = None;
-        (self.bound, self.weight) = (bound, weight);
+        self.bound = bound;
         // (Freeing the states of the last search takes time nobody waits for.)
         let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(old));
     }
@@ -557,6 +554,15 @@ impl<'p, 'c> Engine<'p, 'c> {
         self.landmarks.is_some()
     }
 
+    /// Estimates with plus-one costs where the rules' costs differ (LAMA's anytime
+    /// iterations): the relaxed plan, and each landmark at its cheapest achiever's cost.
+    pub(crate) fn use_plus_one_costs(&mut self) {
+        self.heuristic.use_plus_one_costs();
+        if let (Some(lm), Some(relax)) = (&mut self.landmarks, self.heuristic.relaxation()) {
+            lm.use_plus_one_costs(relax);
+        }
+    }
+
     /// The landmark count at a stored state (0 before [`Engine::start_landmarks`]); records
     /// the landmarks its path reached: its parent's, if counted, and those it holds.
     pub(crate) fn evaluate_landmarks(&mut self, id: StateId) -> f64 {
@@ -578,6 +584,15 @@ impl<'p, 'c> Engine<'p, 'c> {
             return false;
         };
         self.action_of(parent, rule, images).is_some_and(|a| lm.reaches_new(relax, a, reached))
+    }
+
+    /// What a match costs where that is known before the rewrite: its ground action's cost,
+    /// its rule's fixed cost; 0 for a cost computed from the match.
+    pub(crate) fn step_cost(&self, rule: usize, images: &[Part]) -> f64 {
+        match &self.ground {
+            Some(g) => g.task.cost_of(images[0] as usize),
+            None => Some(&self.problem.rules[rule]).filter(|r| r.has_fixed_cost()).map_or(0.0, |r| r.cost),
+        }
     }
 
     /// The ground action of a successor, for preferred operators.
