@@ -55,10 +55,12 @@ pub enum Command {
   catplan plan examples/blocksworld/blocksworld.cat --max-time 10 --plan-out plan.txt
   catplan plan --pddl domain.pddl problem.pddl --plan-out plan.ipc
   catplan plan examples/hanoi/hanoi.cat --search astar --heuristic hmax
+  catplan plan --pddl domain.pddl problem.pddl --search lama --anytime --max-time 30 --plan-out plan.ipc
 
 By default the search is satisficing: lazy greedy best-first with hFF, preferred operators and
 landmarks (as LAMA), fast but not always cheapest. --optimal finds a cheapest plan (A* with hmax).
-Searches: bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs (the authors' depth-first baseline).
+Searches: bfs, ucs, astar, gbfs, lazy-gbfs, lama (landmarks with a queue of their own), wastar, dfs
+(the authors' depth-first baseline). --anytime improves the first plan until --max-time.
 Heuristics: blind, goalcount, hmax, hadd, hff. Optimal: bfs (unit costs), ucs, astar with blind or hmax.
 Problems whose rules only add and delete facts about named elements (every PDDL task) are searched on
 their ground form, states as bit sets of facts: same states, millions a second (--no-ground: on C-sets).
