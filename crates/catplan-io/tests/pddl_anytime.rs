@@ -85,9 +85,9 @@ fn anytime_improves_the_greedy_plan_to_the_hand_worked_optimum() {
     let greedy = plan(&task.problem, &config(Algorithm::LazyGbfs, false, 30)).expect("runs");
     assert!(greedy.cost.expect("a plan") > TRIP_OPTIMUM, "the greedy plan is the direct flight: {greedy:?}");
     assert!(!greedy.optimal);
-    for algorithm in [Algorithm::LazyGbfs, Algorithm::Lama] {
-        let (r, found) = run(&task, &config(algorithm, true, 30));
-        let what = format!("{algorithm:?}");
+    for (algorithm, ground) in [(Algorithm::LazyGbfs, true), (Algorithm::Lama, true), (Algorithm::Lama, false)] {
+        let (r, found) = run(&task, &SearchConfig { ground, ..config(algorithm, true, 30) });
+        let what = format!("{algorithm:?}, ground form {ground}");
         check_plans(&task, &r, &found, (&d, &p), &what);
         assert!(found.len() >= 2, "{what}: the first plan is improved: {found:?}");
         assert_eq!(r.cost, Some(TRIP_OPTIMUM), "{what}");
