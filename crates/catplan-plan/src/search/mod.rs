@@ -518,7 +518,8 @@ impl<'p, 'c> Engine<'p, 'c> {
         self.off_goal(id, &mut e);
         self.stats.evaluated += 1;
         self.nodes[id as usize].h = e.h;
-        if id == 0 {
+        // (The first search's: the anytime iterations estimate the start again.)
+        if id == 0 && self.stats.initial_h.is_none() {
             self.stats.initial_h = Some(e.h);
         }
         e
