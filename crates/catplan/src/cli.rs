@@ -57,10 +57,12 @@ pub enum Command {
   catplan plan examples/blocksworld/blocksworld.cat --max-time 10 --plan-out plan.txt
   catplan plan --pddl domain.pddl problem.pddl --plan-out plan.ipc
   catplan plan examples/hanoi/hanoi.cat --search astar --heuristic hmax
+  catplan plan --pddl domain.pddl problem.pddl --search lama --anytime --max-time 30 --plan-out plan.ipc
 
 By default the search is satisficing: lazy greedy best-first with hFF, preferred operators and
 landmarks (as LAMA), fast but not always cheapest. --optimal finds a cheapest plan (A* with hmax).
-Searches: bfs, ucs, astar, gbfs, lazy-gbfs, wastar, dfs (the authors' depth-first baseline).
+Searches: bfs, ucs, astar, gbfs, lazy-gbfs, lama (landmarks with a queue of their own), wastar, dfs
+(the authors' depth-first baseline). --anytime improves the first plan until --max-time.
 Heuristics: blind, goalcount, hmax, hadd, hff. Optimal: bfs (unit costs), ucs, astar with blind or hmax.
 Problems whose rules only add and delete facts about named elements (every PDDL task) are searched on
 their ground form, states as bit sets of facts: same states, millions a second (--no-ground: on C-sets).
@@ -114,7 +116,7 @@ pub struct PlanArgs {
     pub db: Option<String>,
     /// The search algorithm [default: lazy-gbfs; astar with --optimal, or with an admissible
     /// --heuristic].
-    #[arg(long, value_parser = ["bfs", "ucs", "astar", "gbfs", "lazy-gbfs", "wastar", "dfs"])]
+    #[arg(long, value_parser = ["bfs", "ucs", "astar", "gbfs", "lazy-gbfs", "lama", "wastar", "dfs"])]
     pub search: Option<String>,
     /// The heuristic [default: hff; hmax with --optimal or --search astar; bfs, ucs and dfs
     /// read none].
@@ -151,6 +153,12 @@ pub struct PlanArgs {
     /// Do not identify states up to isomorphism (compare exact ids instead).
     #[arg(long)]
     pub no_iso: bool,
+    /// After the first plan, keep finding cheaper ones until --max-time (LAMA's restarted
+    /// weighted A*, weights 5, 3, 2, 1): a line per better plan on stdout (with --json, all
+    /// plans in `plans`), --plan-out rewritten with each; the summary says whether the last
+    /// is proven optimal.
+    #[arg(long, conflicts_with = "optimal")]
+    pub anytime: bool,
     /// Stop after this many seconds (`inf`: no limit).
     #[arg(long, value_name = "SECONDS", value_parser = limit::parse_time)]
     pub max_time: Option<TimeLimit>,
