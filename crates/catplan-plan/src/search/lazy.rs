@@ -30,7 +30,7 @@
 //! moves per state the preferred queue leads past.
 
 use super::directed::DIRECTED_FROM;
-use super::{Algorithm, Engine, Outcome};
+use super::{free_later, Algorithm, Engine, Outcome};
 use crate::store::{Lookup, StateId};
 use catplan_core::Part;
 use rustc_hash::{FxHashMap, FxHashSet};
@@ -145,31 +145,10 @@ pub(crate) fn search(e: &mut Engine<'_, '_>, weight: Option<f64>) -> Outcome {
     // The estimates of the states whose successors an `ALL` entry stands for.
     let mut all_h: FxHashMap<StateId, Vec<f64>> = FxHashMap::default();
     let mut x = Expansion { plain, lm_queue, weight, directed, ops: &mut ops, q: &mut q, all_h: &mut all_h };
-    if !x.expand(e, 0) {
-        return Outcome::Unsolvable;
-    }
-    loop {
-        let Some(entry) = x.q.pop() else { return Outcome::Unsolvable };
-        let op = &mut x.ops[entry.seq as usize];
-        if op.done {
-            continue;
-        }
-        op.done = true;
-        let (parent, rule, images) = (op.parent, op.rule, std::mem::take(&mut op.images));
-        if let Some(k) = e.limit_hit() {
-            return Outcome::Limit(k);
-        }
-        if rule == ALL {
-            x.queue_all(e, parent);
-            continue;
-        }
-        let Some(child) = e.apply(parent, rule, images) else { continue };
-        let Some(c) = x.store(e, parent, child) else { continue };
-        if e.is_goal(c) {
-            return Outcome::Solved(c);
-        }
-        x.expand(e, c);
-    }
+    let outcome = if x.expand(e, 0) { x.run(e) } else { Outcome::Unsolvable };
+    // (Millions of queued successors: freeing them would hold up the answer.)
+    free_later((ops, q, all_h));
+    outcome
 }
 
 /// What an expansion queues into.
@@ -186,6 +165,32 @@ struct Expansion<'a> {
 }
 
 impl Expansion<'_> {
+    /// Takes queued successors until a goal, an empty queue or a limit.
+    fn run(&mut self, e: &mut Engine<'_, '_>) -> Outcome {
+        loop {
+            let Some(entry) = self.q.pop() else { return Outcome::Unsolvable };
+            let op = &mut self.ops[entry.seq as usize];
+            if op.done {
+                continue;
+            }
+            op.done = true;
+            let (parent, rule, images) = (op.parent, op.rule, std::mem::take(&mut op.images));
+            if let Some(k) = e.limit_hit() {
+                return Outcome::Limit(k);
+            }
+            if rule == ALL {
+                self.queue_all(e, parent);
+                continue;
+            }
+            let Some(child) = e.apply(parent, rule, images) else { continue };
+            let Some(c) = self.store(e, parent, child) else { continue };
+            if e.is_goal(c) {
+                return Outcome::Solved(c);
+            }
+            self.expand(e, c);
+        }
+    }
+
     /// Stores a successor taken from the queue; the state to expand: a new one (greedy), or
     /// with a weight one reached more cheaply than before, on a path cheaper than the bound.
     fn store(&mut self, e: &mut Engine<'_, '_>, parent: StateId, child: super::Child) -> Option<StateId> {

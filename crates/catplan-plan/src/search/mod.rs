@@ -130,6 +130,14 @@ fn reported(
     result
 }
 
+/// Drops `garbage` on a thread of its own: freeing millions of stored states or queued
+/// successors takes a noticeable share of a search's time (seconds past a time limit), and
+/// nobody waits for it (a program that exits right away does not free them at all). If no
+/// thread can be started, it is dropped right here.
+pub(crate) fn free_later<T: Send + 'static>(garbage: T) {
+    let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
+}
+
 /// Runs the search the engine was made for (then, with [`SearchConfig::anytime`], improves
 /// its plan) and turns its outcome into a result.
 fn run(mut engine: Engine<'_, '_>, improved: &mut dyn FnMut(&Plan, f64)) -> Result<SearchResult, PlanError> {
@@ -318,7 +326,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         self.pending_limit = None;
         self.bound = bound;
         // (Freeing the states of the last search takes time nobody waits for.)
-        let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(old));
+        free_later(old);
     }
 
     /// Whether the initial state contains an avoided pattern (no plan can start there).
@@ -630,11 +638,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         let bytes = self.stored_bytes() as u64;
         self.budget.sample_memory(|| bytes);
         fill_times(&mut self.stats, &self.budget);
-        // Freeing millions of stored states takes a noticeable share of a search's time;
-        // nobody waits for it (a program that exits right away does not free them at all).
-        let garbage = (self.store, self.nodes, self.facts, self.ground, self.reached);
-        // (If no thread can be started, the closure and the states are dropped right here.)
-        let _ = std::thread::Builder::new().name("catplan-free".into()).spawn(move || drop(garbage));
+        free_later((self.store, self.nodes, self.facts, self.ground, self.reached));
         let mut result = SearchResult::new(status, limit, plan, self.stats);
         result.optimal = proven;
         Ok(result)
