@@ -29,8 +29,10 @@ catplan's rate to the peer's on the problems both solved with the same kind of s
 
 Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2200] [--taskography 6] [--taskography-start 0]
                                      [--sets ipc,taskography] [--planners a,b,...] [--dir DIR [--per-domain N]]
-                                     [--catplan BINARY]
+                                     [--catplan BINARY] [--save-json F] [--load-json F]
                                      [--blind-on-taskography] [--out bench/PDDL_RESULTS.md]
+`--save-json` keeps every run's record; `--load-json` starts from such a file and runs only the
+planners a problem has no record of (so peers measured once are not run again).
 The whole harness stops starting new runs when the budget (seconds) is spent; the runs left
 out are listed as such. Not part of CI.
 """
@@ -426,6 +428,8 @@ def main():
     ap.add_argument("--per-domain", type=int, default=0, help="with --dir: this many problems per domain, spread "
                     "from the first to the last (0: all)")
     ap.add_argument("--catplan", help="the catplan binary for catplan-default (default: build the release one)")
+    ap.add_argument("--save-json", help="write every run's record to this file")
+    ap.add_argument("--load-json", help="start from the records in this file (their planners are not run again)")
     ap.add_argument("--out", default=os.path.join(ROOT, "bench", "PDDL_RESULTS.md"))
     args = ap.parse_args()
     if args.sets is None:
@@ -449,13 +453,19 @@ def main():
     if args.dir:
         problems += directory_problems(args.dir, args.per_domain)
     results, skipped = [], []
+    loaded = {}
+    if args.load_json:
+        for r in json.load(open(args.load_json)):
+            loaded[(r["set"], r["name"])] = r["runs"]
     # The budget counts the runs, not the set-up (venv, build, generators).
     start = time.perf_counter()
     print(f"set-up took {start - setup:.0f} s; {len(problems)} problems", flush=True)
     for set_name, domain, problem in problems:
         name = os.path.splitext(os.path.basename(problem))[0]
-        entry = {"set": set_name, "name": name, "runs": {}}
+        entry = {"set": set_name, "name": name, "runs": dict(loaded.get((set_name, name), {}))}
         for p in planners:
+            if p in entry["runs"]:
+                continue
             if time.perf_counter() - start > args.budget:
                 skipped.append(f"{set_name}/{name}:{p}")
                 continue
@@ -474,6 +484,10 @@ def main():
                   f"t={x['time']:.2f}s exp={x['expanded']}", flush=True)
         results.append(entry)
         report(results, args, skipped, time.perf_counter() - start)
+        if args.save_json:
+            with open(args.save_json + ".tmp", "w") as f:
+                json.dump(results, f)
+            os.replace(args.save_json + ".tmp", args.save_json)
     report(results, args, skipped, time.perf_counter() - start)
     print(f"wrote {args.out}")
     shutil.rmtree(work, ignore_errors=True)
