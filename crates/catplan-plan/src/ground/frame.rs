@@ -26,7 +26,7 @@ pub(super) fn given(rule: &Rule, o: ObId, k: Part, a: AttrId) -> Option<Value> {
 
 /// Per attribute: whether some rule changes its values (an update, or `R` giving a kept
 /// element a value other than the matched one).
-pub(super) fn changing_attrs(problem: &Problem) -> Vec<bool> {
+pub(crate) fn changing_attrs(problem: &Problem) -> Vec<bool> {
     let s = &problem.schema;
     let mut changing = vec![false; s.attrs().len()];
     for rule in &problem.rules {

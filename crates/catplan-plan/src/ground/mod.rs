@@ -44,13 +44,13 @@
 mod apply;
 mod conditional;
 mod form;
-mod frame;
+pub(crate) mod frame;
 mod reach;
 mod replay;
 mod search;
 mod space;
 mod table;
-mod values;
+pub(crate) mod values;
 
 pub(crate) use replay::replay;
 pub(crate) use search::bfs;

@@ -7,9 +7,9 @@ use super::table::StateTable;
 use super::values::Pool;
 use super::GroundTask;
 use crate::bits::ones;
-use crate::heuristic::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
+use crate::heuristic::relaxed::{FactCols, Reading, Relaxation, UNKNOWN_FACT};
 use crate::store::{Lookup, StateId};
-use catplan_core::{ObId, Part, Rule};
+use catplan_core::{ObId, Part, Rule, Value};
 use std::sync::Arc;
 
 /// The relaxation's numbers for the ground form's facts and actions.
@@ -23,6 +23,8 @@ struct RelaxedFacts {
     fluent: Vec<u32>,
     /// Per ground action: its relaxed action, if the relaxation has it.
     action: Vec<Option<u32>>,
+    /// Whether the relaxation reads numbers (so states give their values, [`GroundSpace::readings`]).
+    numeric: bool,
 }
 
 /// The ground task, its stored states, and what a relaxed heuristic needs of them.
@@ -106,6 +108,27 @@ impl GroundSpace {
         Some(facts)
     }
 
+    /// A stored state's numbers for a relaxation that reads them: the values of its slots on
+    /// elements that are not facts (their parts are the initial state's).
+    pub(crate) fn readings(&self, id: StateId) -> Option<Vec<Reading>> {
+        if !self.relaxed.as_ref()?.numeric {
+            return None;
+        }
+        let (state, values) = (self.states.get(id), &self.task.values);
+        let s = self.task.universe.schema();
+        let numbers = values.slots.of.iter().enumerate().filter_map(|(k, &(a, p))| {
+            if self.task.legs[s.attr(a).dom.idx()].is_some() {
+                return None;
+            }
+            match self.pool.get(values.id(state, k as u32)) {
+                Value::Int(i) => Some((a, p, *i as f64)),
+                Value::Float(f) => Some((a, p, *f)),
+                _ => None,
+            }
+        });
+        Some(numbers.collect())
+    }
+
     /// The relaxed action of a ground action, if the relaxation has it (for preferred operators).
     pub(crate) fn relaxed_action(&self, action: u32) -> Option<u32> {
         self.relaxed.as_ref()?.action[action as usize]
@@ -147,5 +170,6 @@ fn relaxed_facts(task: &GroundTask, relax: &Relaxation, rules: &[Rule]) -> Relax
         always: task.static_parts.iter().map(fact).filter(known).collect(),
         fluent: task.fluent_parts.iter().map(fact).collect(),
         action,
+        numeric: relax.is_numeric(),
     }
 }

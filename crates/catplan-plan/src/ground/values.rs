@@ -57,7 +57,7 @@ pub(crate) struct Slots {
 
 impl Slots {
     /// The slots of the changing attributes of the elements of `init`.
-    fn new(s: &Schema, init: &CSet, changing: &[bool]) -> Slots {
+    pub(crate) fn new(s: &Schema, init: &CSet, changing: &[bool]) -> Slots {
         let mut slots = Slots { first: vec![u32::MAX; s.attrs().len()], of: Vec::new() };
         for a in s.attrs().filter(|a| changing[a.idx()]) {
             slots.first[a.idx()] = slots.of.len() as u32;
@@ -67,7 +67,7 @@ impl Slots {
     }
 
     /// The slot of attribute `a` of element `p`.
-    fn slot(&self, a: AttrId, p: Part) -> u32 {
+    pub(crate) fn slot(&self, a: AttrId, p: Part) -> u32 {
         self.first[a.idx()] + p
     }
 
@@ -136,7 +136,7 @@ pub(crate) struct ValueOps {
 
 /// What a rule or goal pattern asks of and does to changing values, before grounding.
 #[derive(Debug)]
-pub(super) struct PatternValues {
+pub(crate) struct PatternValues {
     sources: Vec<Vec<Source>>,
     /// Changing values the pattern asks for beyond binding its variables: element, attribute,
     /// and a constant or a variable (one bound elsewhere).
@@ -149,7 +149,7 @@ pub(super) struct PatternValues {
 
 impl PatternValues {
     /// A pattern's checks of changing values, with `guards` over its variables.
-    pub(super) fn of_pattern(pattern: &CSet, changing: &[bool], guards: &[Expr]) -> PatternValues {
+    pub(crate) fn of_pattern(pattern: &CSet, changing: &[bool], guards: &[Expr]) -> PatternValues {
         let s = pattern.schema();
         let sources = var_sources(pattern, changing);
         let mut checks = Vec::new();
@@ -170,7 +170,7 @@ impl PatternValues {
     /// A rule's value part: its match's checks, the guards that read changing values, the
     /// values `R` gives kept elements and the updates; `None` if an update writes an element
     /// the rule creates (no ground form).
-    pub(super) fn of_rule(rule: &Rule, changing: &[bool]) -> Option<PatternValues> {
+    pub(crate) fn of_rule(rule: &Rule, changing: &[bool]) -> Option<PatternValues> {
         let mut pv = PatternValues::of_pattern(rule.lhs(), changing, &rule.guards);
         pv.guards.retain(|g| reads_slots(g, &pv.sources));
         let s = rule.lhs().schema();
@@ -193,13 +193,18 @@ impl PatternValues {
         Some(pv)
     }
 
+    /// The attributes the pattern's rule writes.
+    pub(crate) fn written(&self) -> impl Iterator<Item = AttrId> + '_ {
+        self.writes.iter().map(|w| w.2)
+    }
+
     fn source(&self, t: AttrTypeId, i: u32) -> Source {
         self.sources[t.idx()].get(i as usize).copied().unwrap_or(Source::Unbound)
     }
 
     /// The ground value part at a match (`at`: the image of each pattern element; `init`: the
     /// frame's constant values), or `None` where it can never hold.
-    pub(super) fn ground(
+    pub(crate) fn ground(
         &self,
         at: &dyn Fn(ObId, Part) -> Part,
         init: &CSet,

@@ -23,7 +23,7 @@ pub(crate) mod relaxed;
 use crate::goal::GoalChecker;
 use crate::problem::Problem;
 use catplan_core::{CSet, ObId, Part};
-use relaxed::{FactCols, Relaxation, RelaxedKind};
+use relaxed::{FactCols, Reading, Relaxation, RelaxedKind};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -161,12 +161,15 @@ impl Heuristic {
 
     /// The estimate at a state: with `negation` false, relaxed heuristics ignore negative
     /// conditions (as they did before [`relaxed`] learned them; the greedy lazy search takes
-    /// turns between both).
+    /// turns between both). `readings` are the state's tracked numbers where `x` does not
+    /// hold them (the ground form's states).
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn evaluate(
         &mut self,
         goal: &GoalChecker,
         x: &CSet,
         facts: Option<&FactCols>,
+        readings: Option<&[Reading]>,
         want_preferred: bool,
         negation: bool,
     ) -> Evaluation {
@@ -177,6 +180,7 @@ impl Heuristic {
             }
             Heuristic::Relaxed { relax, kind } => {
                 let facts = facts.expect("relaxed heuristics track facts");
+                relax.read_values(x, facts, readings);
                 let (h, preferred) = relax.evaluate(facts, *kind, want_preferred, negation);
                 Evaluation { h, preferred }
             }

@@ -62,14 +62,18 @@ use thiserror::Error;
 
 pub(crate) use crate::rows::Rows;
 
+mod interval;
 mod negation;
+mod numeric;
 mod relevance;
 mod split;
 mod view;
 
+pub(crate) use numeric::Reading;
 pub(crate) use view::{changes_attributes, on_all_legs};
 
 use negation::{add_negations, forbidden_facts, Forbidden, Grounded};
+use numeric::{Numeric, Reach};
 use relevance::{relevant_bindings, Binding};
 use split::{split, SplitGrounding};
 
@@ -245,6 +249,8 @@ pub(crate) struct Relaxation {
     /// Per ground action of a rule: the rule, and the facts of the parts that key it.
     action_rule: Vec<u32>,
     action_facts: Rows,
+    /// The guards and updates on numbers, where the relaxation sees them ([`numeric`]).
+    numeric: Option<Box<Numeric>>,
 }
 
 /// A ground action during a sweep: how many of its preconditions are not reached yet and the
@@ -480,7 +486,7 @@ fn splits_of(
     relevance: &[Vec<Binding>],
     init: &CSet,
     probes: &[Option<Probe>],
-    from: f64,
+    (from, whole): (f64, &[bool]),
 ) -> Vec<Option<SplitGrounding>> {
     let s = &problem.schema;
     let mut fluent = vec![false; s.n_obs()];
@@ -493,7 +499,9 @@ fn splits_of(
         let rp = &mut parts[ri];
         let bindings = &relevance[ri];
         // (A cost read from the match needs the whole match: such rules are not split.)
-        if probes[ri].is_none() || !rp.forbidden.is_empty() || bindings.is_empty() || !rule.has_fixed_cost() {
+        // (Nor are rules with numeric conditions or effects, which read the whole match too.)
+        if probes[ri].is_none() || !rp.forbidden.is_empty() || bindings.is_empty() || !rule.has_fixed_cost() || whole[ri]
+        {
             out.push(None);
             continue;
         }
@@ -603,13 +611,15 @@ impl Relaxation {
     pub(crate) fn build(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<Relaxation, RelaxError> {
         let pinned_away = pin_forbids(&problem.goal);
         let first_block = view::first_blocks(&problem.rules);
+        let numbers = || Numeric::new(problem, init);
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
         let succ = &Successors::new(&problem.rules);
         let build = |negation: bool, cap| {
             // Split rules keep no whole matches, which negated facts read: only plain relaxations split.
             let split_from = (!negation).then_some(split::WORTH_SPLITTING);
-            let mut r = Self::build_with(problem, init, succ, negation, split_from, cap, &pinned_away, deadline)?;
+            let parts = (problem, init, numbers());
+            let mut r = Self::build_with(parts, succ, negation, split_from, cap, &pinned_away, deadline)?;
             r.first_block = first_block.clone();
             Ok(r)
         };
@@ -630,8 +640,7 @@ impl Relaxation {
     /// ([`split`]), and at most `max_actions` ground actions.
     #[allow(clippy::too_many_arguments)]
     fn build_with(
-        problem: &Problem,
-        init: &CSet,
+        (problem, init, mut numeric): (&Problem, &CSet, Option<Numeric>),
         succ: &Successors<'_>,
         negation: bool,
         split_from: Option<f64>,
@@ -700,9 +709,11 @@ impl Relaxation {
             };
         // Goal relevance: only matches that agree with one of a rule's relevant bindings are
         // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
-        let relevance = relevant_bindings(problem, &parts, &u);
+        let writers = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], Numeric::writers);
+        let relevance = relevant_bindings(problem, &parts, &u, &writers);
+        let whole = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], |n| n.numeric_rules(problem));
         let mut splits = match split_from {
-            Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, from),
+            Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, (from, &whole)),
             None => Vec::new(),
         };
         for (ri, rule) in problem.rules.iter().enumerate() {
@@ -795,6 +806,10 @@ impl Relaxation {
                     }
                     let mut needs: Vec<u32> =
                         parts[ri].tops.iter().map(|&(o, x)| fact_of(&gid, ri, images, o, x, &offsets)).collect();
+                    if let Some(n) = numeric.as_mut() {
+                        let at = |o: ObId, x: Part| images[offsets[ri][o.idx()] + x as usize];
+                        needs.extend(n.action(ri, cost_of.len() as u32, &at, &mut n_facts));
+                    }
                     needs.sort_unstable();
                     needs.dedup();
                     action_index[ri].insert(lkey.as_slice().into(), cost_of.len() as u32);
@@ -817,28 +832,36 @@ impl Relaxation {
         if n_facts as usize > MAX_FACTS {
             return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
         }
-        // Goal actions: every relaxed match of the goal (pins respected).
-        let (goal_fact, first_goal) = (n_facts, cost_of.len());
+        // Goal actions: every relaxed match of the goal (pins respected), with its numeric
+        // conditions (numbered before the goal fact).
         let gp = with_pin_labels(&problem.goal.pattern, &problem.goal.pins);
         let gplan = SearchPlan::compile(&gp, &HomOptions { labels: true, ..Default::default() }, &[]);
         let gtops = tops(&gp);
         let mut seen: FxHashSet<Box<[u32]>> = FxHashSet::default();
+        let mut goal_needs: Vec<Box<[u32]>> = Vec::new();
         let _ = gplan.run(&u, &[], None, &mut |a| {
             let away = |f: &PinForbid| f.iter().all(|(o, x, l)| u.label(*o, a.get(*o, *x)) == Some(&**l));
             if pinned_away.iter().any(away) {
                 return ControlFlow::Continue(());
             }
             let mut needs: Vec<u32> = gtops.iter().map(|&(o, x)| gid[o.idx()][a.get(o, x) as usize]).collect();
+            if let Some(n) = numeric.as_mut() {
+                needs.extend(n.goal(&|o, x| a.get(o, x), &mut n_facts));
+            }
             needs.sort_unstable();
             needs.dedup();
             let needs: Box<[u32]> = needs.into();
             if seen.insert(needs.clone()) {
-                cost_of.push(0.0);
-                pre.push(needs.iter().copied());
-                add.push([goal_fact]);
+                goal_needs.push(needs);
             }
             ControlFlow::Continue(())
         });
+        let (goal_fact, first_goal) = (n_facts, cost_of.len());
+        for needs in goal_needs {
+            cost_of.push(0.0);
+            pre.push(needs.iter().copied());
+            add.push([goal_fact]);
+        }
         // Initial facts of object types no rule deletes are in every reachable state: drop them
         // from preconditions so that no evaluation has to visit them.
         let deletes = |o: ObId| problem.rules.iter().any(|r| r.lhs().parts(o).any(|x| !r.is_kept(o, x)));
@@ -857,6 +880,10 @@ impl Relaxation {
         let n_all = n_facts as usize + 1;
         let n_pre = pre.lens();
         let slots = add.start.iter().map(|&add_start| Slot { gathered: 0.0, unsat: 0, add_start }).collect();
+        if let Some(n) = numeric.as_mut() {
+            n.finish(n_all as u32);
+            auxiliary.extend_from_slice(n.cond_facts());
+        }
         Ok(Relaxation {
             n_facts: n_all,
             pre_of: pre.transpose(n_all),
@@ -889,6 +916,7 @@ impl Relaxation {
             },
             action_rule: rule_of,
             action_facts: match_facts,
+            numeric: numeric.map(Box::new),
         })
     }
 
@@ -1135,7 +1163,7 @@ impl Relaxation {
     /// reaches is its costliest: hmax takes that one, hadd and hFF (`ADD`) sum them all.
     /// Without `negation` every negated fact holds from the start.
     fn sweep<const ADD: bool>(&mut self, facts: &FactCols, negation: bool) {
-        let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, negated, .. } = self;
+        let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, negated, numeric, .. } = self;
         cost.fill(f64::INFINITY);
         achiever.fill(u32::MAX);
         for (s, &n) in slots.iter_mut().zip(n_pre.iter()) {
@@ -1158,21 +1186,32 @@ impl Relaxation {
                 queue.push(0.0, nf);
             }
         }
-        // An action's effects get its cost plus what it gathered from its preconditions.
-        let mut fire = |a: usize, gathered: f64, slots: &[Slot], cost: &mut [f64], queue: &mut Queue| {
+        if let Some(n) = numeric.as_mut() {
+            n.start(&mut Reach { cost, achiever, queue });
+        }
+        // An action's effects get its cost plus what it gathered from its preconditions; its
+        // numeric effects start from what it gathered.
+        let fire = |a: usize, gathered: f64, slots: &[Slot], r: &mut Reach<'_>, numeric: &mut Option<Box<Numeric>>| {
             let c = costs.of(a) + gathered;
             for &g in &add[slots[a].add_start as usize..slots[a + 1].add_start as usize] {
-                if c < cost[g as usize] {
-                    cost[g as usize] = c;
-                    achiever[g as usize] = a as u32;
-                    queue.push(c, g);
+                if c < r.cost[g as usize] {
+                    r.cost[g as usize] = c;
+                    r.achiever[g as usize] = a as u32;
+                    r.queue.push(c, g);
                 }
+            }
+            if let Some(n) = numeric.as_mut() {
+                n.fired(a, gathered, costs.of(a), r.queue);
             }
         };
         for &a in &self.no_pre {
-            fire(a as usize, 0.0, slots, cost, queue);
+            fire(a as usize, 0.0, slots, &mut Reach { cost, achiever, queue }, numeric);
         }
         while let Some((c, f)) = queue.pop() {
+            if let Some(n) = numeric.as_mut().filter(|n| n.is_event(f)) {
+                n.event(f, c, &mut Reach { cost, achiever, queue });
+                continue;
+            }
             if c > cost[f as usize] {
                 continue;
             }
@@ -1187,10 +1226,25 @@ impl Relaxation {
                 p.unsat -= 1;
                 if p.unsat == 0 {
                     let gathered = if ADD { p.gathered } else { c };
-                    fire(a as usize, gathered, slots, cost, queue);
+                    fire(a as usize, gathered, slots, &mut Reach { cost, achiever, queue }, numeric);
                 }
             }
         }
+    }
+
+    /// Takes the values of the state the next evaluation is of: `readings` where given (the
+    /// ground form's), else read off the C-set `x` through its facts.
+    pub(crate) fn read_values(&mut self, x: &CSet, facts: &FactCols, readings: Option<&[Reading]>) {
+        match (self.numeric.as_mut(), readings) {
+            (Some(n), Some(r)) => n.set_readings(r),
+            (Some(n), None) => n.read_state(x, facts),
+            (None, _) => {}
+        }
+    }
+
+    /// Whether the estimates read numbers ([`numeric`]), so that states must give their values.
+    pub(crate) fn is_numeric(&self) -> bool {
+        self.numeric.is_some()
     }
 
     /// The rule of ground action `a`, the `L` parts that key it (flat indices) and their

@@ -451,7 +451,8 @@ impl<'p, 'c> Engine<'p, 'c> {
             return Evaluation { h: n.h, preferred: Vec::new() };
         }
         let (x, facts) = state_and_facts(&self.store, &self.facts, self.ground.as_ref(), id);
-        let mut e = self.heuristic.evaluate(&self.goal, x, facts.as_deref(), want_preferred, true);
+        let readings = self.ground.as_ref().and_then(|g| g.readings(id));
+        let mut e = self.heuristic.evaluate(&self.goal, x, facts.as_deref(), readings.as_deref(), want_preferred, true);
         self.off_goal(id, &mut e);
         self.stats.evaluated += 1;
         self.nodes[id as usize].h = e.h;
@@ -465,7 +466,8 @@ impl<'p, 'c> Engine<'p, 'c> {
     /// see [`Heuristic::has_plain`]).
     pub(crate) fn evaluate_plain(&mut self, id: StateId, want_preferred: bool) -> Evaluation {
         let (x, facts) = state_and_facts(&self.store, &self.facts, self.ground.as_ref(), id);
-        let mut e = self.heuristic.evaluate(&self.goal, x, facts.as_deref(), want_preferred, false);
+        let readings = self.ground.as_ref().and_then(|g| g.readings(id));
+        let mut e = self.heuristic.evaluate(&self.goal, x, facts.as_deref(), readings.as_deref(), want_preferred, false);
         self.off_goal(id, &mut e);
         e
     }

@@ -139,7 +139,16 @@ fn regress(rule: &Rule, t: &Template, p: Part) -> Vec<(ObId, Part, Part)> {
 /// universe and ignored, which is sound for the same reason. Templates are an
 /// over-approximation (attributes and non-kept targets are not tracked), which only costs
 /// speed; past [`MAX_TEMPLATES`] every rule counts as relevant.
-pub(super) fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet) -> Vec<Vec<Binding>> {
+///
+/// Rules that write a number the relaxation tracks (`writers`, see [`super::numeric`]) are
+/// grounded at every match: a numeric condition of any relevant action may need them, and
+/// templates do not follow values. Their preconditions are relevant in turn.
+pub(super) fn relevant_bindings(
+    problem: &Problem,
+    parts: &[RuleParts],
+    u: &CSet,
+    writers: &[bool],
+) -> Vec<Vec<Binding>> {
     let s = &problem.schema;
     let all = || problem.rules.iter().map(|_| vec![Vec::new()]).collect();
     // Goal templates from the pins.
@@ -163,6 +172,13 @@ pub(super) fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet
         add_template(&mut templates, template_of(gp, &gdet, o, p));
     }
     let mut bindings: Vec<Vec<Binding>> = problem.rules.iter().map(|_| Vec::new()).collect();
+    for (ri, rule) in problem.rules.iter().enumerate().filter(|&(ri, _)| writers[ri]) {
+        bindings[ri].push(Vec::new());
+        let Some(det) = propagate(rule.lhs(), u, &[]) else { continue };
+        for &(to, tp) in &parts[ri].tops {
+            add_template(&mut templates, template_of(rule.lhs(), &det, to, tp));
+        }
+    }
     let mut i = 0;
     while i < templates.len() {
         if templates.len() > MAX_TEMPLATES {
