@@ -23,8 +23,9 @@ struct RelaxedFacts {
     fluent: Vec<u32>,
     /// Per ground action: its relaxed action, if the relaxation has it.
     action: Vec<Option<u32>>,
-    /// Whether the relaxation reads numbers (so states give their values, [`GroundSpace::readings`]).
-    numeric: bool,
+    /// Where the relaxation reads numbers: per value slot, whether states give its value
+    /// ([`GroundSpace::readings`]: slots of elements that are not facts); else empty.
+    read_slot: Vec<bool>,
 }
 
 /// The ground task, its stored states, and what a relaxed heuristic needs of them.
@@ -111,15 +112,12 @@ impl GroundSpace {
     /// A stored state's numbers for a relaxation that reads them: the values of its slots on
     /// elements that are not facts (their parts are the initial state's).
     pub(crate) fn readings(&self, id: StateId) -> Option<Vec<Reading>> {
-        if !self.relaxed.as_ref()?.numeric {
+        let read = &self.relaxed.as_ref()?.read_slot;
+        if read.is_empty() {
             return None;
         }
         let (state, values) = (self.states.get(id), &self.task.values);
-        let s = self.task.universe.schema();
-        let numbers = values.slots.of.iter().enumerate().filter_map(|(k, &(a, p))| {
-            if self.task.legs[s.attr(a).dom.idx()].is_some() {
-                return None;
-            }
+        let numbers = values.slots.of.iter().enumerate().filter(|&(k, _)| read[k]).filter_map(|(k, &(a, p))| {
             match self.pool.get(values.id(state, k as u32)) {
                 Value::Int(i) => Some((a, p, *i as f64)),
                 Value::Float(f) => Some((a, p, *f)),
@@ -170,6 +168,12 @@ fn relaxed_facts(task: &GroundTask, relax: &Relaxation, rules: &[Rule]) -> Relax
         always: task.static_parts.iter().map(fact).filter(known).collect(),
         fluent: task.fluent_parts.iter().map(fact).collect(),
         action,
-        numeric: relax.is_numeric(),
+        read_slot: match rules.first().filter(|_| relax.is_numeric()) {
+            Some(r) => {
+                let s = r.lhs().schema();
+                task.values.slots.of.iter().map(|&(a, _)| task.legs[s.attr(a).dom.idx()].is_none()).collect()
+            }
+            None => Vec::new(),
+        },
     }
 }
