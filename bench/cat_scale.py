@@ -4,7 +4,7 @@
 Three worlds, each written as a .cat problem per size:
   battery   a robot on an N x N grid of rooms (doors both ways), `battery : Int`, moves guarded
             by `where ?b >= 1` and draining one unit, recharge at docks on the diagonal; goal: the
-            far corner. Sizes are N (8 = the 8 x 8 grid).
+            far corner (`--far-docks`: the only docks in the other two corners). Sizes are N (8 = the 8 x 8 grid).
   kitchen   loaves on counters, slicing a whole loaf on the board creates two slices (part of
             their loaf: moving the loaf moves its slices); goal: some loaves sliced and on the
             stool. Sizes are objects (loaves and counters).
@@ -34,12 +34,14 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 # ---------------------------------------------------------------- battery grid
 
 
-def battery_world(n, numeric_goal=None, unnamed=False, exhaust=False):
-    """The N x N battery grid; `numeric_goal` (an int) would ask for that much battery left at
-    the goal once goals take `where` (left out while it is None); `exhaust` puts the goal in a
-    room no door reaches, so that a search expands every reachable state and proves it."""
+def battery_world(n, numeric_goal=None, unnamed=False, exhaust=False, far_docks=False):
+    """The N x N battery grid; `numeric_goal` (an int) asks for that much battery left at the
+    goal (left out while it is None); `exhaust` puts the goal in a room no door reaches, so that
+    a search expands every reachable state and proves it; `far_docks` puts the only two docks in
+    the other two corners with a battery of N - 1, so that every plan detours through one of
+    them and most shortest paths of the grid run dry (the numbers matter)."""
     step = max(2, n // 4)
-    cap = 2 * step
+    cap = n - 1 if far_docks else 2 * step
     out = [
         "schema Nav {",
         "  ob Robot, Room, At, Door, Dock",
@@ -68,8 +70,9 @@ def battery_world(n, numeric_goal=None, unnamed=False, exhaust=False):
                     out.append(f"  d{k} : Door {{ door_from = r{i}_{j}, door_to = r{a}_{b} }}")
                     out.append(f"  d{k + 1} : Door {{ door_from = r{a}_{b}, door_to = r{i}_{j} }}")
                     k += 2
-    for i in range(0, n, step):
-        out.append(f"  k{i} : Dock {{ dock_at = r{i}_{i} }}")
+    docks = [(0, 0, n - 1), (1, n - 1, 0)] if far_docks else [(i, i, i) for i in range(0, n, step)]
+    for k, i, j in docks:
+        out.append(f"  k{k} : Dock {{ dock_at = r{i}_{j} }}")
     out.append("}")
     out.append(f"""
 rule move {{
@@ -93,7 +96,7 @@ rule recharge {{
     out.append("  rules move, recharge")
     out.append(battery_goal("@nowhere" if exhaust else f"@r{n - 1}_{n - 1}", numeric_goal))
     out.append("}")
-    return "\n".join(out) + "\n", n * n + 1 + 1 + 4 * n * (n - 1) + len(range(0, n, step))
+    return "\n".join(out) + "\n", n * n + 1 + 1 + 4 * n * (n - 1) + len(docks)
 
 
 def battery_goal(far, numeric_goal):
@@ -311,7 +314,8 @@ def measure(a, world, size, config, no_ground, tmp):
     gen = WORLDS[world][0]
     kwargs = {}
     if world == "battery":
-        kwargs = {"numeric_goal": a.numeric_goal, "unnamed": a.unnamed, "exhaust": a.exhaust}
+        kwargs = {"numeric_goal": a.numeric_goal, "unnamed": a.unnamed, "exhaust": a.exhaust,
+                  "far_docks": a.far_docks}
     text, elements = gen(size, **kwargs)
     path = os.path.join(tmp, f"{world}{size}.cat")
     with open(path, "w") as f:
@@ -327,10 +331,13 @@ def measure(a, world, size, config, no_ground, tmp):
         again = run(cmd)
         if again[0] == code and json_rate(again[1]) > json_rate(out):
             code, out, err, wall, rss = again
+    path_note = ""
     if world == "battery" and a.exhaust:
-        path_note = " (exhaust)"
-    else:
-        path_note = ""
+        path_note += " (exhaust)"
+    if world == "battery" and a.far_docks:
+        path_note += " (far docks)"
+    if world == "battery" and a.numeric_goal is not None:
+        path_note += f" (goal battery >= {a.numeric_goal})"
     row = {"world": world + path_note, "size": size, "elements": elements,
            "config": config + (" --no-ground" if no_ground else ""), "wall_s": wall,
            "peak_mb": rss, "exit": code}
@@ -378,6 +385,8 @@ def main():
     ap.add_argument("--numeric-goal", type=int, default=None,
                     help="battery: ask for this much battery left at the goal (needs goal `where`)")
     ap.add_argument("--unnamed", action="store_true", help="battery: leave out `named` (rooms up to isomorphism)")
+    ap.add_argument("--far-docks", action="store_true",
+                    help="battery: the only docks in the two other corners, battery N - 1 (a plan must detour)")
     ap.add_argument("--exhaust", action="store_true",
                     help="battery: a goal room no door reaches (every reachable state is expanded)")
     ap.add_argument("--repeat", type=int, default=1, help="run each configuration this often, keep the fastest")

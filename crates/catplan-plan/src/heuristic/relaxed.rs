@@ -1099,6 +1099,11 @@ impl Relaxation {
                 label[g as usize] = Some(vec![g]);
             }
         }
+        // A numeric condition needs no fact here (what reaches it is not followed: fewer
+        // landmarks, never a wrong one).
+        for &c in self.numeric.as_ref().map_or(&[][..], |n| n.cond_facts()) {
+            label[c as usize] = Some(vec![c]);
+        }
         let mut changed = true;
         while changed {
             changed = false;

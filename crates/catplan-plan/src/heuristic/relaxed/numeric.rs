@@ -502,10 +502,8 @@ fn cond_slots(c: &Cond) -> Vec<u32> {
 /// What writing `e` (over slots) to slot `k` does; `None` where it changes nothing.
 fn effect(k: u32, e: &Expr) -> Option<Effect> {
     let own = |x: &Expr| matches!(x, Expr::Var(_, s) if *s == k);
-    let constant = |x: &Expr| match x {
-        Expr::Const(v) => number(v),
-        _ => None,
-    };
+    // (A sub-expression without variables, `2.5 * 2`, is a constant.)
+    let constant = |x: &Expr| x.eval(&|_, _| None).ok().as_ref().and_then(number);
     let inc = match e {
         Expr::Const(v) => return Some(number(v).map_or(Effect::Any, Effect::Assign)),
         Expr::Binary(BinOp::Add, a, b) if own(a) => constant(b),
