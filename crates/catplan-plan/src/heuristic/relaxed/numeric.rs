@@ -308,6 +308,9 @@ impl Numeric {
     pub(super) fn start(&mut self, r: &mut Reach<'_>) {
         self.base.fill((f64::INFINITY, f64::NEG_INFINITY));
         for &(a, p, v) in &self.readings {
+            if !self.tracked.get(a.idx()).is_some_and(|&t| t) || p >= self.init.n_parts(self.init.schema().attr(a).dom) {
+                continue;
+            }
             let k = self.slots.slot(a, p) as usize;
             let (lo, hi) = self.base[k];
             self.base[k] = (lo.min(v), hi.max(v));
