@@ -881,7 +881,7 @@ impl Relaxation {
         let n_pre = pre.lens();
         let slots = add.start.iter().map(|&add_start| Slot { gathered: 0.0, unsat: 0, add_start }).collect();
         if let Some(n) = numeric.as_mut() {
-            n.finish(n_all as u32);
+            n.finish(n_actions, n_all as u32);
             auxiliary.extend_from_slice(n.cond_facts());
         }
         Ok(Relaxation {

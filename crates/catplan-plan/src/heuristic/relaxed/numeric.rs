@@ -115,8 +115,10 @@ pub(crate) struct Numeric {
     cond_index: FxHashMap<String, u32>,
     /// Per slot: the conditions that read it.
     readers: Vec<Vec<u32>>,
-    /// Per ground action (up to the last with any): its numeric effects.
-    effects: Vec<Vec<(u32, Effect)>>,
+    /// The numeric effects of all ground actions, `(action, slot, effect)` by action, and
+    /// (from [`Numeric::finish`] on) per action where its effects start, one more at the end.
+    effects: Vec<(u32, u32, Effect)>,
+    effects_start: Vec<u32>,
     /// The first queue id of an event (ids below are facts).
     event_base: u32,
     // One sweep.
@@ -179,6 +181,7 @@ impl Numeric {
             cond_index: FxHashMap::default(),
             readers: vec![Vec::new(); n_slots],
             effects: Vec::new(),
+            effects_start: Vec::new(),
             event_base: u32::MAX,
             readings: Vec::new(),
             base: vec![(0.0, 0.0); n_slots],
@@ -212,18 +215,11 @@ impl Numeric {
         let Some(ops) = self.rules[rule].ground(at, &self.init, &self.slots, &mut self.pool) else {
             return vec![self.intern(Cond::Holds(Expr::Const(Value::Bool(false))), n_facts)];
         };
-        let effects: Vec<(u32, Effect)> = ops
-            .writes
-            .iter()
-            .filter(|(k, _)| self.is_tracked(*k))
-            .filter_map(|(k, e)| Some((*k, effect(*k, e)?)))
-            .collect();
-        if !effects.is_empty() {
-            let a = action as usize;
-            if self.effects.len() <= a {
-                self.effects.resize(a + 1, Vec::new());
+        debug_assert!(self.effects.last().is_none_or(|e| e.0 < action), "actions come in order");
+        for (k, e) in &ops.writes {
+            if let Some(e) = effect(*k, e).filter(|_| self.is_tracked(*k)) {
+                self.effects.push((action, *k, e));
             }
-            self.effects[a] = effects;
         }
         ops.conds.into_iter().filter_map(|c| self.condition(c, n_facts)).collect()
     }
@@ -268,9 +264,18 @@ impl Numeric {
         &self.cond_fact
     }
 
-    /// Ends building: queue ids from `event_base` on are events.
-    pub(crate) fn finish(&mut self, event_base: u32) {
+    /// Ends building with `n_actions` ground actions: queue ids from `event_base` on are events.
+    pub(crate) fn finish(&mut self, n_actions: usize, event_base: u32) {
         self.event_base = event_base;
+        let mut next = 0;
+        self.effects_start = (0..=n_actions as u32)
+            .map(|a| {
+                while next < self.effects.len() && self.effects[next].0 < a {
+                    next += 1;
+                }
+                next as u32
+            })
+            .collect();
         self.reached = vec![false; self.conds.len()];
     }
 
@@ -333,10 +338,9 @@ impl Numeric {
 
     /// Ground action `a` fired: applicable from cost `from`, costing `w`.
     pub(super) fn fired(&mut self, a: usize, from: f64, w: f64, queue: &mut Queue) {
-        let Some(effects) = self.effects.get(a) else { return };
         let by = a as u32;
-        for i in 0..effects.len() {
-            let (slot, e) = self.effects[a][i];
+        for i in self.effects_start[a]..self.effects_start[a + 1] {
+            let (_, slot, e) = self.effects[i as usize];
             let widen = |lo, hi| Event::Widen { slot, lo, hi, by };
             match e {
                 Effect::Assign(v) => self.push(from + w, widen(v, v), queue),
@@ -347,15 +351,16 @@ impl Numeric {
                 }
                 Effect::Inc(d) => {
                     let rate = if d > 0.0 { &mut self.up[slot as usize] } else { &mut self.down[slot as usize] };
+                    // Only better repetitions change anything (the one queued may then come
+                    // too late).
                     if from < rate.from || w < rate.step || d.abs() > rate.amount {
-                        // Better repetitions: the one queued may come too late.
                         rate.by = by;
                         rate.next = f64::INFINITY;
+                        rate.from = rate.from.min(from);
+                        rate.step = rate.step.min(w);
+                        rate.amount = rate.amount.max(d.abs());
+                        self.arm(slot, d > 0.0, from, queue);
                     }
-                    rate.from = rate.from.min(from);
-                    rate.step = rate.step.min(w);
-                    rate.amount = rate.amount.max(d.abs());
-                    self.arm(slot, d > 0.0, from, queue);
                 }
             }
         }
