@@ -115,10 +115,17 @@ pub(crate) struct Numeric {
     cond_index: FxHashMap<String, u32>,
     /// Per slot: the conditions that read it.
     readers: Vec<Vec<u32>>,
-    /// The numeric effects of all ground actions, `(action, slot, effect)` by action, and
-    /// (from [`Numeric::finish`] on) per action where its effects start, one more at the end.
-    effects: Vec<(u32, u32, Effect)>,
-    effects_start: Vec<u32>,
+    /// The distinct sets of numeric effects `(slot, effect)` of ground actions (few: every
+    /// move drains the one battery), with an index by their text.
+    effect_sets: Vec<Box<[(u32, Effect)]>>,
+    effect_index: FxHashMap<String, u32>,
+    /// Ground actions with numeric effects and their sets, in order; from
+    /// [`Numeric::finish`] on, per action its set (`u32::MAX`: none).
+    with_effects: Vec<(u32, u32)>,
+    effect_set: Vec<u32>,
+    /// Per effect set: the sweep it was last applied in, from which cost and at what cost.
+    applied: Vec<(u32, f64, f64)>,
+    sweep: u32,
     /// The first queue id of an event (ids below are facts).
     event_base: u32,
     // One sweep.
@@ -180,8 +187,12 @@ impl Numeric {
             cond_slots: Vec::new(),
             cond_index: FxHashMap::default(),
             readers: vec![Vec::new(); n_slots],
-            effects: Vec::new(),
-            effects_start: Vec::new(),
+            effect_sets: Vec::new(),
+            effect_index: FxHashMap::default(),
+            with_effects: Vec::new(),
+            effect_set: Vec::new(),
+            applied: Vec::new(),
+            sweep: 0,
             event_base: u32::MAX,
             readings: Vec::new(),
             base: vec![(0.0, 0.0); n_slots],
@@ -215,11 +226,20 @@ impl Numeric {
         let Some(ops) = self.rules[rule].ground(at, &self.init, &self.slots, &mut self.pool) else {
             return vec![self.intern(Cond::Holds(Expr::Const(Value::Bool(false))), n_facts)];
         };
-        debug_assert!(self.effects.last().is_none_or(|e| e.0 < action), "actions come in order");
-        for (k, e) in &ops.writes {
-            if let Some(e) = effect(*k, e).filter(|_| self.is_tracked(*k)) {
-                self.effects.push((action, *k, e));
+        let effects: Vec<(u32, Effect)> = ops
+            .writes
+            .iter()
+            .filter(|(k, _)| self.is_tracked(*k))
+            .filter_map(|(k, e)| Some((*k, effect(*k, e)?)))
+            .collect();
+        if !effects.is_empty() {
+            let key = format!("{effects:?}");
+            let next = self.effect_sets.len() as u32;
+            let set = *self.effect_index.entry(key).or_insert(next);
+            if set == next {
+                self.effect_sets.push(effects.into());
             }
+            self.with_effects.push((action, set));
         }
         ops.conds.into_iter().filter_map(|c| self.condition(c, n_facts)).collect()
     }
@@ -267,15 +287,11 @@ impl Numeric {
     /// Ends building with `n_actions` ground actions: queue ids from `event_base` on are events.
     pub(crate) fn finish(&mut self, n_actions: usize, event_base: u32) {
         self.event_base = event_base;
-        let mut next = 0;
-        self.effects_start = (0..=n_actions as u32)
-            .map(|a| {
-                while next < self.effects.len() && self.effects[next].0 < a {
-                    next += 1;
-                }
-                next as u32
-            })
-            .collect();
+        self.effect_set = vec![u32::MAX; n_actions];
+        for &(a, set) in &self.with_effects {
+            self.effect_set[a as usize] = set;
+        }
+        self.applied = vec![(0, 0.0, 0.0); self.effect_sets.len()];
         self.reached = vec![false; self.conds.len()];
     }
 
@@ -325,6 +341,7 @@ impl Numeric {
                 *b = (f64::NEG_INFINITY, f64::INFINITY);
             }
         }
+        self.sweep = self.sweep.wrapping_add(1).max(1);
         self.up.fill(Rate::IDLE);
         self.down.fill(Rate::IDLE);
         self.events.clear();
@@ -336,11 +353,22 @@ impl Numeric {
         }
     }
 
-    /// Ground action `a` fired: applicable from cost `from`, costing `w`.
+    /// Ground action `a` fired: applicable from cost `from`, costing `w`. (Its effects, applied
+    /// this sweep already by an action applicable no later and costing no more, do nothing new.)
+    #[inline]
     pub(super) fn fired(&mut self, a: usize, from: f64, w: f64, queue: &mut Queue) {
+        let set = self.effect_set[a];
+        if set == u32::MAX {
+            return;
+        }
+        let last = &mut self.applied[set as usize];
+        if last.0 == self.sweep && last.1 <= from && last.2 <= w {
+            return;
+        }
+        *last = (self.sweep, from, w);
         let by = a as u32;
-        for i in self.effects_start[a]..self.effects_start[a + 1] {
-            let (_, slot, e) = self.effects[i as usize];
+        for i in 0..self.effect_sets[set as usize].len() {
+            let (slot, e) = self.effect_sets[set as usize][i];
             let widen = |lo, hi| Event::Widen { slot, lo, hi, by };
             match e {
                 Effect::Assign(v) => self.push(from + w, widen(v, v), queue),
