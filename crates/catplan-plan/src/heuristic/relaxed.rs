@@ -806,18 +806,22 @@ impl Relaxation {
                     }
                     let mut needs: Vec<u32> =
                         parts[ri].tops.iter().map(|&(o, x)| fact_of(&gid, ri, images, o, x, &offsets)).collect();
+                    // A cost the relaxed universe cannot evaluate (its values dropped) is
+                    // the rule's lower bound, so hmax stays admissible.
+                    let cost = rule.cost_or_bound(&|t, i| succ.var(ri, images, &u, t, i));
+                    let mut numbers = None;
                     if let Some(n) = numeric.as_mut() {
                         let at = |o: ObId, x: Part| images[offsets[ri][o.idx()] + x as usize];
-                        needs.extend(n.action(ri, cost_of.len() as u32, &at, &mut n_facts));
+                        let (conds, effects) = n.action(ri, cost, &at, &mut n_facts);
+                        needs.extend(conds);
+                        numbers = effects;
                     }
                     needs.sort_unstable();
                     needs.dedup();
                     action_index[ri].insert(lkey.as_slice().into(), cost_of.len() as u32);
-                    // A cost the relaxed universe cannot evaluate (its values dropped) is
-                    // the rule's lower bound, so hmax stays admissible.
-                    cost_of.push(rule.cost_or_bound(&|t, i| succ.var(ri, images, &u, t, i)));
+                    cost_of.push(cost);
                     pre.push(needs);
-                    add.push(creations[ri][kkey.as_slice()].iter().copied());
+                    add.push(creations[ri][kkey.as_slice()].iter().copied().chain(numbers));
                     rule_of.push(ri as u32);
                     match_facts.push(lkey.iter().copied());
                     if cost_of.len() > max_actions {
@@ -881,7 +885,9 @@ impl Relaxation {
         let n_pre = pre.lens();
         let slots = add.start.iter().map(|&add_start| Slot { gathered: 0.0, unsat: 0, add_start }).collect();
         if let Some(n) = numeric.as_mut() {
-            n.finish(n_actions, n_all as u32);
+            n.finish(n_all as u32);
+            // (Conditions no action adds; effect sets stay out of the auxiliary facts, which
+            // make their actions free.)
             auxiliary.extend_from_slice(n.cond_facts());
         }
         Ok(Relaxation {
@@ -1136,10 +1142,12 @@ impl Relaxation {
                 }
             }
         }
-        let negated: FxHashSet<u32> = self.negated.iter().map(|&(_, nf)| nf).collect();
+        // Negated facts, and the numeric part's facts, are held by no state.
+        let mut not_held: FxHashSet<u32> = self.negated.iter().map(|&(_, nf)| nf).collect();
+        not_held.extend(self.numeric.iter().flat_map(|n| n.own_facts()));
         let mut out = label[self.goal_fact as usize].clone().unwrap_or_default();
         out.retain(|&f| {
-            f != self.goal_fact && !negated.contains(&f) && !self.always[f as usize] && !self.auxiliary[f as usize]
+            f != self.goal_fact && !not_held.contains(&f) && !self.always[f as usize] && !self.auxiliary[f as usize]
         });
         out
     }
@@ -1194,9 +1202,8 @@ impl Relaxation {
         if let Some(n) = numeric.as_mut() {
             n.start(&mut Reach { cost, achiever, queue });
         }
-        // An action's effects get its cost plus what it gathered from its preconditions; its
-        // numeric effects start from what it gathered.
-        let fire = |a: usize, gathered: f64, slots: &[Slot], r: &mut Reach<'_>, numeric: &mut Option<Box<Numeric>>| {
+        // An action's effects get its cost plus what it gathered from its preconditions.
+        let fire = |a: usize, gathered: f64, slots: &[Slot], r: &mut Reach<'_>| {
             let c = costs.of(a) + gathered;
             for &g in &add[slots[a].add_start as usize..slots[a + 1].add_start as usize] {
                 if c < r.cost[g as usize] {
@@ -1205,12 +1212,9 @@ impl Relaxation {
                     r.queue.push(c, g);
                 }
             }
-            if let Some(n) = numeric.as_mut() {
-                n.fired(a, gathered, costs.of(a), r.queue);
-            }
         };
         for &a in &self.no_pre {
-            fire(a as usize, 0.0, slots, &mut Reach { cost, achiever, queue }, numeric);
+            fire(a as usize, 0.0, slots, &mut Reach { cost, achiever, queue });
         }
         while let Some((c, f)) = queue.pop() {
             if let Some(n) = numeric.as_mut().filter(|n| n.is_event(f)) {
@@ -1223,7 +1227,16 @@ impl Relaxation {
             if f == self.goal_fact {
                 break;
             }
-            for &a in pre_of.row(f as usize) {
+            let needed_by = pre_of.row(f as usize);
+            if needed_by.is_empty() {
+                // (A fact no action needs may be a set of numeric effects.)
+                let by = achiever[f as usize];
+                if let Some(n) = numeric.as_mut().filter(|_| by != u32::MAX) {
+                    n.effects_reached(f, c, by, costs.of(by as usize), queue);
+                }
+                continue;
+            }
+            for &a in needed_by {
                 let p = &mut slots[a as usize];
                 if ADD {
                     p.gathered += c;
@@ -1231,7 +1244,7 @@ impl Relaxation {
                 p.unsat -= 1;
                 if p.unsat == 0 {
                     let gathered = if ADD { p.gathered } else { c };
-                    fire(a as usize, gathered, slots, &mut Reach { cost, achiever, queue }, numeric);
+                    fire(a as usize, gathered, slots, &mut Reach { cost, achiever, queue });
                 }
             }
         }

@@ -115,17 +115,15 @@ pub(crate) struct Numeric {
     cond_index: FxHashMap<String, u32>,
     /// Per slot: the conditions that read it.
     readers: Vec<Vec<u32>>,
-    /// The distinct sets of numeric effects `(slot, effect)` of ground actions (few: every
-    /// move drains the one battery), with an index by their text.
+    /// The distinct sets of numeric effects `(slot, effect)` of ground actions at one cost
+    /// (few: every move drains the one battery), with an index by their text. Each set is a
+    /// fact its actions add (the sweep reaches it at the cheapest of them and then applies
+    /// the set, [`Numeric::effects_reached`]), so the sweep pays nothing per action for them.
     effect_sets: Vec<Box<[(u32, Effect)]>>,
     effect_index: FxHashMap<String, u32>,
-    /// Ground actions with numeric effects and their sets, in order; from
-    /// [`Numeric::finish`] on, per action its set (`u32::MAX`: none).
-    with_effects: Vec<(u32, u32)>,
-    effect_set: Vec<u32>,
-    /// Per effect set: the sweep it was last applied in, from which cost and at what cost.
-    applied: Vec<(u32, f64, f64)>,
-    sweep: u32,
+    set_fact: Vec<u32>,
+    /// From [`Numeric::finish`] on, per fact: its effect set (`u32::MAX`: none).
+    fact_set: Vec<u32>,
     /// The first queue id of an event (ids below are facts).
     event_base: u32,
     // One sweep.
@@ -189,10 +187,8 @@ impl Numeric {
             readers: vec![Vec::new(); n_slots],
             effect_sets: Vec::new(),
             effect_index: FxHashMap::default(),
-            with_effects: Vec::new(),
-            effect_set: Vec::new(),
-            applied: Vec::new(),
-            sweep: 0,
+            set_fact: Vec::new(),
+            fact_set: Vec::new(),
             event_base: u32::MAX,
             readings: Vec::new(),
             base: vec![(0.0, 0.0); n_slots],
@@ -220,11 +216,18 @@ impl Numeric {
         (k as usize) < self.slots.len() && self.tracked[self.slots.of[k as usize].0.idx()]
     }
 
-    /// The conditions of ground action `action` of rule `rule` at a match (`at`: the image of
-    /// each `L` part), as facts (new ones numbered from `n_facts`); records its numeric effects.
-    pub(crate) fn action(&mut self, rule: usize, action: u32, at: &dyn Fn(ObId, Part) -> Part, n_facts: &mut u32) -> Vec<u32> {
+    /// The conditions of a ground action of rule `rule` costing `cost` at a match (`at`: the
+    /// image of each `L` part), as facts, and the fact of its numeric effects if it has any
+    /// (new facts numbered from `n_facts`).
+    pub(crate) fn action(
+        &mut self,
+        rule: usize,
+        cost: f64,
+        at: &dyn Fn(ObId, Part) -> Part,
+        n_facts: &mut u32,
+    ) -> (Vec<u32>, Option<u32>) {
         let Some(ops) = self.rules[rule].ground(at, &self.init, &self.slots, &mut self.pool) else {
-            return vec![self.intern(Cond::Holds(Expr::Const(Value::Bool(false))), n_facts)];
+            return (vec![self.intern(Cond::Holds(Expr::Const(Value::Bool(false))), n_facts)], None);
         };
         let effects: Vec<(u32, Effect)> = ops
             .writes
@@ -232,16 +235,18 @@ impl Numeric {
             .filter(|(k, _)| self.is_tracked(*k))
             .filter_map(|(k, e)| Some((*k, effect(*k, e)?)))
             .collect();
-        if !effects.is_empty() {
-            let key = format!("{effects:?}");
+        let set_fact = (!effects.is_empty()).then(|| {
+            let key = format!("{effects:?} at {cost}");
             let next = self.effect_sets.len() as u32;
             let set = *self.effect_index.entry(key).or_insert(next);
             if set == next {
                 self.effect_sets.push(effects.into());
+                self.set_fact.push(*n_facts);
+                *n_facts += 1;
             }
-            self.with_effects.push((action, set));
-        }
-        ops.conds.into_iter().filter_map(|c| self.condition(c, n_facts)).collect()
+            self.set_fact[set as usize]
+        });
+        (ops.conds.into_iter().filter_map(|c| self.condition(c, n_facts)).collect(), set_fact)
     }
 
     /// The conditions of a goal match (`at`: the image of each goal part), as facts.
@@ -279,19 +284,23 @@ impl Numeric {
         *n_facts - 1
     }
 
-    /// The facts of the conditions (no state holds them: they are no landmarks).
+    /// The facts of the conditions and effect sets (no state holds them: they are no landmarks).
+    pub(crate) fn own_facts(&self) -> impl Iterator<Item = u32> + '_ {
+        self.cond_fact.iter().chain(&self.set_fact).copied()
+    }
+
+    /// The facts of the conditions.
     pub(crate) fn cond_facts(&self) -> &[u32] {
         &self.cond_fact
     }
 
-    /// Ends building with `n_actions` ground actions: queue ids from `event_base` on are events.
-    pub(crate) fn finish(&mut self, n_actions: usize, event_base: u32) {
+    /// Ends building: queue ids from `event_base` on (the number of facts) are events.
+    pub(crate) fn finish(&mut self, event_base: u32) {
         self.event_base = event_base;
-        self.effect_set = vec![u32::MAX; n_actions];
-        for &(a, set) in &self.with_effects {
-            self.effect_set[a as usize] = set;
+        self.fact_set = vec![u32::MAX; event_base as usize];
+        for (set, &f) in self.set_fact.iter().enumerate() {
+            self.fact_set[f as usize] = set as u32;
         }
-        self.applied = vec![(0, 0.0, 0.0); self.effect_sets.len()];
         self.reached = vec![false; self.conds.len()];
     }
 
@@ -341,7 +350,6 @@ impl Numeric {
                 *b = (f64::NEG_INFINITY, f64::INFINITY);
             }
         }
-        self.sweep = self.sweep.wrapping_add(1).max(1);
         self.up.fill(Rate::IDLE);
         self.down.fill(Rate::IDLE);
         self.events.clear();
@@ -353,29 +361,23 @@ impl Numeric {
         }
     }
 
-    /// Ground action `a` fired: applicable from cost `from`, costing `w`. (Its effects, applied
-    /// this sweep already by an action applicable no later and costing no more, do nothing new.)
-    #[inline]
-    pub(super) fn fired(&mut self, a: usize, from: f64, w: f64, queue: &mut Queue) {
-        let set = self.effect_set[a];
+    /// The sweep reached fact `f` at cost `c` through action `by` costing `w`: if it is an
+    /// effect set, its effects start, from the cost `c - w` at which `by` was applicable.
+    pub(super) fn effects_reached(&mut self, f: u32, c: f64, by: u32, w: f64, queue: &mut Queue) {
+        let set = self.fact_set[f as usize];
         if set == u32::MAX {
             return;
         }
-        let last = &mut self.applied[set as usize];
-        if last.0 == self.sweep && last.1 <= from && last.2 <= w {
-            return;
-        }
-        *last = (self.sweep, from, w);
-        let by = a as u32;
+        let from = c - w;
         for i in 0..self.effect_sets[set as usize].len() {
             let (slot, e) = self.effect_sets[set as usize][i];
             let widen = |lo, hi| Event::Widen { slot, lo, hi, by };
             match e {
-                Effect::Assign(v) => self.push(from + w, widen(v, v), queue),
-                Effect::Any => self.push(from + w, widen(f64::NEG_INFINITY, f64::INFINITY), queue),
+                Effect::Assign(v) => self.push(c, widen(v, v), queue),
+                Effect::Any => self.push(c, widen(f64::NEG_INFINITY, f64::INFINITY), queue),
                 Effect::Inc(d) if w <= 0.0 => {
-                    let ev = if d > 0.0 { widen(f64::INFINITY, f64::INFINITY) } else { widen(f64::NEG_INFINITY, f64::NEG_INFINITY) };
-                    self.push(from, ev, queue);
+                    let end = if d > 0.0 { f64::INFINITY } else { f64::NEG_INFINITY };
+                    self.push(c, widen(end, end), queue);
                 }
                 Effect::Inc(d) => {
                     let rate = if d > 0.0 { &mut self.up[slot as usize] } else { &mut self.down[slot as usize] };
@@ -387,7 +389,7 @@ impl Numeric {
                         rate.from = rate.from.min(from);
                         rate.step = rate.step.min(w);
                         rate.amount = rate.amount.max(d.abs());
-                        self.arm(slot, d > 0.0, from, queue);
+                        self.arm(slot, d > 0.0, c, queue);
                     }
                 }
             }
