@@ -59,11 +59,8 @@ impl Grid {
         out += &format!("  where ?b >= 1\n  set r.battery = ?b - 1\n  cost {}\n}}\n", self.move_cost);
         out += "rule recharge {\n  keep { r : Robot { battery = ?b }; k : Dock; x : Room; k.dock_at = x; \
                 p : At { who = r, loc = x } }\n";
-        out += &format!(
-            "  where ?b < {c}\n  set r.battery = {c}\n  cost {}\n}}\n",
-            self.recharge_cost,
-            c = self.capacity
-        );
+        out +=
+            &format!("  where ?b < {c}\n  set r.battery = {c}\n  cost {}\n}}\n", self.recharge_cost, c = self.capacity);
         out += "problem p : Nav {\n  init grid\n  named\n  rules move, recharge\n";
         out += &format!("  goal {{ g : At {{ who = @bot, loc = @r{} }}", self.target);
         match self.goal_battery {

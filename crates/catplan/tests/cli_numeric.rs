@@ -72,7 +72,9 @@ fn plan_json(file: &str, extra: &[&str]) -> (i32, Json) {
 #[test]
 fn a_battery_goal_beyond_the_capacity_is_proven_unsolvable_at_once() {
     let file = corridor(5);
-    for extra in [&[][..], &["--no-ground"], &["--search", "astar", "--heuristic", "hmax"], &["--optimal", "--no-ground"]] {
+    for extra in
+        [&[][..], &["--no-ground"], &["--search", "astar", "--heuristic", "hmax"], &["--optimal", "--no-ground"]]
+    {
         let (code, v) = plan_json(&file, extra);
         assert_eq!((code, v["status"].as_str()), (3, Some("unsolvable")), "{extra:?}: {v}");
         assert_eq!(v["stats"]["expanded"].as_u64(), Some(0), "{extra:?}: {v}");

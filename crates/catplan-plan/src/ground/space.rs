@@ -117,13 +117,14 @@ impl GroundSpace {
             return None;
         }
         let (state, values) = (self.states.get(id), &self.task.values);
-        let numbers = values.slots.of.iter().enumerate().filter(|&(k, _)| read[k]).filter_map(|(k, &(a, p))| {
-            match self.pool.get(values.id(state, k as u32)) {
-                Value::Int(i) => Some((a, p, *i as f64)),
-                Value::Float(f) => Some((a, p, *f)),
-                _ => None,
-            }
-        });
+        let numbers =
+            values.slots.of.iter().enumerate().filter(|&(k, _)| read[k]).filter_map(|(k, &(a, p))| {
+                match self.pool.get(values.id(state, k as u32)) {
+                    Value::Int(i) => Some((a, p, *i as f64)),
+                    Value::Float(f) => Some((a, p, *f)),
+                    _ => None,
+                }
+            });
         Some(numbers.collect())
     }
 

@@ -500,7 +500,11 @@ fn splits_of(
         let bindings = &relevance[ri];
         // (A cost read from the match needs the whole match: such rules are not split.)
         // (Nor are rules with numeric conditions or effects, which read the whole match too.)
-        if probes[ri].is_none() || !rp.forbidden.is_empty() || bindings.is_empty() || !rule.has_fixed_cost() || whole[ri]
+        if probes[ri].is_none()
+            || !rp.forbidden.is_empty()
+            || bindings.is_empty()
+            || !rule.has_fixed_cost()
+            || whole[ri]
         {
             out.push(None);
             continue;

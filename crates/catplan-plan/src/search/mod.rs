@@ -467,7 +467,8 @@ impl<'p, 'c> Engine<'p, 'c> {
     pub(crate) fn evaluate_plain(&mut self, id: StateId, want_preferred: bool) -> Evaluation {
         let (x, facts) = state_and_facts(&self.store, &self.facts, self.ground.as_ref(), id);
         let readings = self.ground.as_ref().and_then(|g| g.readings(id));
-        let mut e = self.heuristic.evaluate(&self.goal, x, facts.as_deref(), readings.as_deref(), want_preferred, false);
+        let mut e =
+            self.heuristic.evaluate(&self.goal, x, facts.as_deref(), readings.as_deref(), want_preferred, false);
         self.off_goal(id, &mut e);
         e
     }

@@ -109,7 +109,10 @@ fn arithmetic(op: BinOp, (al, ah): (f64, f64), (bl, bh): (f64, f64)) -> Range {
             if p.iter().any(|x| x.is_nan()) {
                 return Range::Any;
             }
-            Range::num(p.iter().copied().fold(f64::INFINITY, f64::min), p.iter().copied().fold(f64::NEG_INFINITY, f64::max))
+            Range::num(
+                p.iter().copied().fold(f64::INFINITY, f64::min),
+                p.iter().copied().fold(f64::NEG_INFINITY, f64::max),
+            )
         }
         // Integer division rounds, and a divisor may be 0: not tracked.
         Div => Range::Any,

@@ -74,7 +74,8 @@ struct Rate {
 }
 
 impl Rate {
-    const IDLE: Rate = Rate { from: f64::INFINITY, step: f64::INFINITY, amount: 0.0, by: u32::MAX, k: 0.0, next: f64::INFINITY };
+    const IDLE: Rate =
+        Rate { from: f64::INFINITY, step: f64::INFINITY, amount: 0.0, by: u32::MAX, k: 0.0, next: f64::INFINITY };
 }
 
 /// Something that happens to a slot at a cost, queued with the facts.
@@ -338,7 +339,8 @@ impl Numeric {
     pub(super) fn start(&mut self, r: &mut Reach<'_>) {
         self.base.fill((f64::INFINITY, f64::NEG_INFINITY));
         for &(a, p, v) in &self.readings {
-            if !self.tracked.get(a.idx()).is_some_and(|&t| t) || p >= self.init.n_parts(self.init.schema().attr(a).dom) {
+            if !self.tracked.get(a.idx()).is_some_and(|&t| t) || p >= self.init.n_parts(self.init.schema().attr(a).dom)
+            {
                 continue;
             }
             let k = self.slots.slot(a, p) as usize;
@@ -450,8 +452,9 @@ impl Numeric {
             return;
         }
         let open = (slot, up);
-        let useful =
-            self.readers[slot as usize].iter().any(|&c| !self.reached[c as usize] && self.holds(c as usize, Some(open)));
+        let useful = self.readers[slot as usize]
+            .iter()
+            .any(|&c| !self.reached[c as usize] && self.holds(c as usize, Some(open)));
         if !useful {
             return;
         }
