@@ -82,7 +82,7 @@ impl Grid {
             if d > dist[index(room, b)] {
                 continue;
             }
-            if room == self.target && self.goal_battery.is_none_or(|k| b >= k) {
+            if room == self.target && !matches!(self.goal_battery, Some(k) if b < k) {
                 return Some(d);
             }
             let mut next = Vec::new();

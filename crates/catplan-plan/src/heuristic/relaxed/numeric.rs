@@ -553,7 +553,7 @@ fn effect(k: u32, e: &Expr) -> Option<Effect> {
         _ => None,
     };
     match inc {
-        Some(d) if d == 0.0 => None,
+        Some(0.0) => None,
         Some(d) if d.is_finite() => Some(Effect::Inc(d)),
         _ => Some(Effect::Any),
     }
