@@ -235,3 +235,32 @@ fn a_flat_battery_away_from_the_docks_is_a_dead_end() {
     assert_eq!(r.status, Status::Unsolvable);
     assert_eq!((r.stats.initial_h, r.stats.expanded), (Some(f64::INFINITY), 0));
 }
+
+/// A counter raised by `step` (+1, cost 1) and, with `jump`, by `leap` (+3, cost 2); the goal
+/// asks for at least `want`.
+fn counter(want: i64, jump: bool) -> Problem {
+    let mut src = String::from(
+        "schema C {\n  ob Counter\n  attrtype N = Int\n  attr n : Counter -> N\n}\n\
+         instance zero : C {\n  c : Counter { n = 0 }\n}\n\
+         rule step {\n  keep { c : Counter { n = ?n } }\n  set c.n = ?n + 1\n  cost 1\n}\n\
+         rule leap {\n  keep { c : Counter { n = ?n } }\n  set c.n = ?n + 3\n  cost 2\n}\n",
+    );
+    let rules = if jump { "step, leap" } else { "step" };
+    src += &format!(
+        "problem p : C {{\n  init zero\n  named\n  rules {rules}\n  goal {{ @c.n = ?e }}\n  where ?e >= {want}\n}}\n"
+    );
+    problem(&src)
+}
+
+#[test]
+fn hmax_counts_the_repetitions_an_increment_needs() {
+    for ground in [true, false] {
+        // Four steps of +1 at cost 1: hmax counts all four.
+        let r = run(&counter(4, false), Algorithm::Astar, HeuristicKind::HMax, ground);
+        assert_eq!((r.stats.initial_h, r.cost), (Some(4.0), Some(4.0)), "ground {ground}");
+        // With +3 at cost 2 as well the bound takes the largest step at the cheapest cost:
+        // two repetitions (at most the optimum, +3 +1 at cost 3).
+        let r = run(&counter(4, true), Algorithm::Astar, HeuristicKind::HMax, ground);
+        assert_eq!((r.stats.initial_h, r.cost), (Some(2.0), Some(3.0)), "ground {ground}");
+    }
+}
