@@ -26,6 +26,11 @@
 //! infinite estimate is therefore still a proof that no plan exists: a goal `where ?e >= 9`
 //! for a battery that never holds more than 8 is a dead end everywhere.
 //!
+//! Each distinct set of numeric effects (at one cost) is a fact its ground actions add: the
+//! sweep reaches it at the cheapest of them and applies the set then, so numbers cost the
+//! sweep nothing per action. Rules that write a tracked number are grounded at every match
+//! (`relevance.rs`): any condition may need them.
+//!
 //! The numeric part is built only where every element type with attributes is one no rule
 //! creates, and no rule has `forall` blocks (elsewhere the numbers stay dropped, as before).
 
