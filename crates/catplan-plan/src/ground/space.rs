@@ -7,9 +7,9 @@ use super::table::StateTable;
 use super::values::Pool;
 use super::GroundTask;
 use crate::bits::ones;
-use crate::heuristic::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
+use crate::heuristic::relaxed::{FactCols, Reading, Relaxation, UNKNOWN_FACT};
 use crate::store::{Lookup, StateId};
-use catplan_core::{ObId, Part, Rule};
+use catplan_core::{ObId, Part, Rule, Value};
 use std::sync::Arc;
 
 /// The relaxation's numbers for the ground form's facts and actions.
@@ -23,6 +23,9 @@ struct RelaxedFacts {
     fluent: Vec<u32>,
     /// Per ground action: its relaxed action, if the relaxation has it.
     action: Vec<Option<u32>>,
+    /// Where the relaxation reads numbers: per value slot, whether states give its value
+    /// ([`GroundSpace::readings`]: slots of elements that are not facts); else empty.
+    read_slot: Vec<bool>,
 }
 
 /// The ground task, its stored states, and what a relaxed heuristic needs of them.
@@ -113,6 +116,25 @@ impl GroundSpace {
         Some(facts)
     }
 
+    /// A stored state's numbers for a relaxation that reads them: the values of its slots on
+    /// elements that are not facts (their parts are the initial state's).
+    pub(crate) fn readings(&self, id: StateId) -> Option<Vec<Reading>> {
+        let read = &self.relaxed.as_ref()?.read_slot;
+        if read.is_empty() {
+            return None;
+        }
+        let (state, values) = (self.states.get(id), &self.task.values);
+        let numbers =
+            values.slots.of.iter().enumerate().filter(|&(k, _)| read[k]).filter_map(|(k, &(a, p))| {
+                match self.pool.get(values.id(state, k as u32)) {
+                    Value::Int(i) => Some((a, p, *i as f64)),
+                    Value::Float(f) => Some((a, p, *f)),
+                    _ => None,
+                }
+            });
+        Some(numbers.collect())
+    }
+
     /// The relaxed action of a ground action, if the relaxation has it (for preferred operators).
     pub(crate) fn relaxed_action(&self, action: u32) -> Option<u32> {
         self.relaxed.as_ref()?.action[action as usize]
@@ -154,5 +176,12 @@ fn relaxed_facts(task: &GroundTask, relax: &Relaxation, rules: &[Rule]) -> Relax
         always: task.static_parts.iter().map(fact).filter(known).collect(),
         fluent: task.fluent_parts.iter().map(fact).collect(),
         action,
+        read_slot: match rules.first().filter(|_| relax.is_numeric()) {
+            Some(r) => {
+                let s = r.lhs().schema();
+                task.values.slots.of.iter().map(|&(a, _)| task.legs[s.attr(a).dom.idx()].is_none()).collect()
+            }
+            None => Vec::new(),
+        },
     }
 }
