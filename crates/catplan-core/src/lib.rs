@@ -39,6 +39,7 @@ mod applicable;
 mod chunked;
 pub mod colimit;
 pub mod cset;
+pub mod derived;
 mod display;
 mod dpo;
 pub mod elements;
@@ -59,6 +60,7 @@ pub mod value;
 pub use amalgam::ForallBlock;
 pub use colimit::{coequalizer, colimit, colimit_in, coproduct, pushout, Colimit};
 pub use cset::{CSet, Part, PathValue, UNDEF};
+pub use derived::{Closure, Derivation, DerivedError, DerivedRelations};
 pub use error::{CSetError, ColimitError, MorphismError, SchemaError};
 pub use expr::{BinOp, Expr, UnOp};
 pub use hom::{
