@@ -413,7 +413,12 @@ pub struct Closure<'a> {
     derivations: Vec<CompiledDerivation<'a>>,
 }
 
-impl Closure<'_> {
+impl<'a> Closure<'a> {
+    /// The relations this closure computes.
+    pub fn relations(&self) -> &'a DerivedRelations {
+        self.relations
+    }
+
     /// Replaces the derived facts of `x` by the least fixpoint of the derivations on the rest
     /// of `x`, stratum by stratum.
     pub fn close(&self, x: &mut CSet) {

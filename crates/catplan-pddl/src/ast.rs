@@ -79,6 +79,8 @@ pub struct Domain {
     pub functions: Vec<FunctionDecl>,
     /// The actions, in file order.
     pub actions: Vec<Action>,
+    /// The derived predicates' rules (`(:derived (p ?x - t) condition)`), in file order.
+    pub derived: Vec<DerivedRule>,
     /// Sections that are recognised but not represented (`:derived`, `:durative-action`, ...).
     pub unsupported: Vec<Unsupported>,
     /// From `(define` to its `)`.
@@ -182,6 +184,18 @@ pub struct Action {
     /// The effect, if given (`()` parses as an empty `and`).
     pub effect: Option<Effect>,
     /// From `(:action` to its `)`.
+    pub span: Span,
+}
+
+/// A rule of a derived predicate, `(:derived (p ?x - t ...) condition)`: `p` holds of the
+/// objects for which the condition holds (several rules of one predicate are alternatives).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct DerivedRule {
+    /// The derived predicate and its typed parameters.
+    pub head: PredicateDecl,
+    /// The condition over the parameters.
+    pub condition: Condition,
+    /// From `(:derived` to its `)`.
     pub span: Span,
 }
 
@@ -768,6 +782,14 @@ impl ClearSpans for Number {
     }
 }
 
+impl ClearSpans for DerivedRule {
+    fn clear_spans(&mut self) {
+        self.head.clear_spans();
+        self.condition.clear_spans();
+        self.span.clear_spans();
+    }
+}
+
 impl ClearSpans for Domain {
     fn clear_spans(&mut self) {
         self.name.clear_spans();
@@ -777,6 +799,7 @@ impl ClearSpans for Domain {
         self.predicates.clear_spans();
         self.functions.clear_spans();
         self.actions.clear_spans();
+        self.derived.clear_spans();
         self.unsupported.clear_spans();
         self.span.clear_spans();
     }

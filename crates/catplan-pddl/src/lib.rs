@@ -52,9 +52,9 @@ mod span;
 mod writer;
 
 pub use ast::{
-    Action, ArithmeticOp, Atom, Comparison, Condition, Domain, Effect, FunctionDecl, FunctionTerm, InitElement, Metric,
-    Name, NumExpr, Number, NumericOp, Optimization, PddlFile, PredicateDecl, Problem, Term, Type, TypedName,
-    Unsupported, UnsupportedKind,
+    Action, ArithmeticOp, Atom, Comparison, Condition, DerivedRule, Domain, Effect, FunctionDecl, FunctionTerm,
+    InitElement, Metric, Name, NumExpr, Number, NumericOp, Optimization, PddlFile, PredicateDecl, Problem, Term, Type,
+    TypedName, Unsupported, UnsupportedKind,
 };
 pub use error::{ErrorKind, ParseError};
 pub use lexer::{tokenize, Token, TokenKind};

@@ -280,6 +280,7 @@ impl<'s> Parser<'s> {
             predicates: Vec::new(),
             functions: Vec::new(),
             actions: Vec::new(),
+            derived: Vec::new(),
             unsupported: Vec::new(),
             span: define.span,
         };
@@ -308,9 +309,7 @@ impl<'s> Parser<'s> {
                 ":predicates" => domain.predicates = self.predicates(section)?,
                 ":functions" => domain.functions = self.functions(section)?,
                 ":action" => domain.actions.push(self.action(section)?),
-                ":derived" => {
-                    domain.unsupported.push(self.unsupported(UnsupportedKind::DerivedPredicate, section.span))
-                }
+                ":derived" => domain.derived.push(self.derived(section)?),
                 ":durative-action" => {
                     domain.unsupported.push(self.unsupported(UnsupportedKind::DurativeAction, section.span))
                 }
@@ -429,6 +428,27 @@ impl<'s> Parser<'s> {
             }
         }
         Ok(functions)
+    }
+
+    /// `(:derived (p ?x - t ...) condition)`.
+    fn derived(&self, section: &List<'_>) -> Parsed<DerivedRule> {
+        let mut cursor = Cursor::new(section, 1);
+        let expected = "a derived predicate `(name ?x - type ...)` after `(:derived`";
+        let head = match self.required(&mut cursor, expected)? {
+            SExpr::List(decl) => {
+                let mut inner = Cursor::new(decl, 0);
+                let name = self.name(&mut inner, "a predicate name after `(`")?;
+                let parameters = self.typed_list(inner.rest(), decl, Names::Variables, "object")?;
+                PredicateDecl { name, parameters, span: decl.span }
+            }
+            other => return Err(self.unexpected(Some(other), section, expected)),
+        };
+        let body = self.required(&mut cursor, "a condition after the derived predicate")?;
+        let condition = self.condition(body, section)?;
+        if let Some(extra) = cursor.next() {
+            return Err(self.unexpected(Some(extra), section, &self.close_of(section)));
+        }
+        Ok(DerivedRule { head, condition, span: section.span })
     }
 
     fn action(&self, section: &List<'_>) -> Parsed<Action> {

@@ -51,6 +51,11 @@ pub fn write_domain(domain: &Domain) -> String {
         }
         out.push_str(")\n");
     }
+    for d in &domain.derived {
+        let _ = write!(out, "  (:derived {} ", skeleton(&d.head.name, &d.head.parameters));
+        condition(&mut out, &d.condition, 4);
+        out.push_str(")\n");
+    }
     for a in &domain.actions {
         action(&mut out, a);
     }

@@ -167,7 +167,8 @@ fn visitall() {
 fn syntax_features() {
     let dir = data_dir().join("syntax");
     let domain = check_domain(&dir.join("features-domain.pddl"));
-    assert_eq!(domain.unsupported.len(), 2);
+    assert_eq!(domain.unsupported.len(), 1);
+    assert_eq!(domain.derived.len(), 1);
     let problem = check_problem(&dir.join("features-problem.pddl"), &domain);
     assert_eq!(problem.unsupported.len(), 1);
     assert!(problem.metric.is_some());

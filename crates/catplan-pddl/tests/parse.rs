@@ -170,14 +170,26 @@ fn numeric_conditions() {
 
 #[test]
 fn unsupported_domain_sections_keep_their_text() {
-    let src =
-        "(define (domain d) (:derived (p ?x) (q ?x)) (:durative-action m :parameters () :duration (= ?duration 1)))";
+    let src = "(define (domain d) (:process p) (:durative-action m :parameters () :duration (= ?duration 1)))";
     let d = domain(src);
     let kinds: Vec<_> = d.unsupported.iter().map(|u| u.kind).collect();
-    assert_eq!(kinds, [UnsupportedKind::DerivedPredicate, UnsupportedKind::DurativeAction]);
-    assert_eq!(d.unsupported[0].text, "(:derived (p ?x) (q ?x))");
+    assert_eq!(kinds, [UnsupportedKind::Process, UnsupportedKind::DurativeAction]);
+    assert_eq!(d.unsupported[0].text, "(:process p)");
     assert_eq!(Some(d.unsupported[1].text.as_str()), d.unsupported[1].span.slice(src));
-    assert_eq!(UnsupportedKind::DerivedPredicate.description(), "derived predicates (`:derived`)");
+}
+
+#[test]
+fn derived_predicates_parse_with_their_typed_head_and_condition() {
+    let src = "(define (domain d) (:derived (above ?x - block ?y) (or (on ?x ?y) (exists (?z) (and (on ?x ?z) (above ?z ?y))))))";
+    let d = domain(src);
+    assert!(d.unsupported.is_empty());
+    let [r] = d.derived.as_slice() else { panic!("one derived rule: {:?}", d.derived) };
+    assert_eq!(r.head.name.as_str(), "above");
+    let params: Vec<_> = r.head.parameters.iter().map(|p| (p.name.as_str(), p.ty.names()[0].as_str())).collect();
+    assert_eq!(params, [("x", "block"), ("y", "object")]);
+    assert!(matches!(&r.condition, Condition::Or { parts, .. } if parts.len() == 2));
+    let err = catplan_pddl::parse_domain("(define (domain d) (:derived p (q)))").unwrap_err();
+    assert!(err.message.contains("a derived predicate `(name ?x - type ...)`"), "{}", err.message);
 }
 
 #[test]

@@ -351,7 +351,6 @@ fn domain() -> impl Strategy<Value = Domain> {
             .prop_map(move |(name, parameters, ty)| FunctionDecl { name, parameters, ty, span: s });
     let unsupported = prop::sample::select(
         &[
-            (UnsupportedKind::DerivedPredicate, "(:derived (p ?x) (q ?x))"),
             (UnsupportedKind::DurativeAction, "(:durative-action m\n  :parameters ()\n  :duration (= ?duration 1))"),
             (UnsupportedKind::Constraints, "(:constraints (always (p)))"),
         ][..],
@@ -368,7 +367,18 @@ fn domain() -> impl Strategy<Value = Domain> {
         prop::collection::vec(unsupported, 0..2),
     )
         .prop_map(move |(name, requirements, types, constants, predicates, functions, actions, unsupported)| {
-            Domain { name, requirements, types, constants, predicates, functions, actions, unsupported, span: s }
+            Domain {
+                name,
+                requirements,
+                types,
+                constants,
+                predicates,
+                functions,
+                actions,
+                derived: Vec::new(),
+                unsupported,
+                span: s,
+            }
         })
 }
 

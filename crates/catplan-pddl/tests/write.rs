@@ -23,6 +23,7 @@ fn domain_text() {
     (free))
   (:functions
     (total-cost) - number)
+  (:derived (free) (at hall hall))
   (:action MOVE
     :parameters (?b - ball ?from ?to - place)
     :precondition (and
@@ -33,7 +34,6 @@ fn domain_text() {
       (not (at ?b ?from))
       (when (free) (free))
       (increase (total-cost) 1)))
-  (:derived (free) (at hall hall))
 )
 ";
     assert_eq!(write_domain(&parse_domain(src).unwrap()), expected);

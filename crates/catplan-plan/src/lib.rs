@@ -61,6 +61,7 @@ mod avoid;
 mod bits;
 pub mod builder;
 pub mod config;
+mod derived;
 pub mod goal;
 pub mod ground;
 pub mod heuristic;

@@ -1,7 +1,7 @@
 //! Planning problems: a schema, an initial state, rewrite rules with costs, and a goal pattern
 //! (with pins to labelled initial elements and forbidden extensions).
 
-use catplan_core::{CSet, CSetError, Expr, Morphism, ObId, Part, Rule, Schema};
+use catplan_core::{CSet, CSetError, DerivedError, DerivedRelations, Expr, Morphism, ObId, Part, Rule, Schema};
 use rustc_hash::FxHashSet;
 use std::sync::Arc;
 use thiserror::Error;
@@ -102,6 +102,10 @@ pub struct Problem {
     /// (PDDL3's `always (not ...)`): each is matched as a goal is (monic, pins respected, its
     /// own forbidden extensions excepted); set with [`Problem::with_avoid`].
     pub avoid: Vec<Goal>,
+    /// Relations computed from the rest of each state after every step (PDDL's axioms): every
+    /// state holds their least fixpoint and no rule writes them; set with
+    /// [`Problem::with_derived`].
+    pub derived: Arc<DerivedRelations>,
 }
 
 /// Why a problem is malformed.
@@ -154,6 +158,9 @@ pub enum ProblemError {
         /// What fails.
         err: Box<catplan_core::MorphismError>,
     },
+    /// A derived relation is malformed, or a rule writes one.
+    #[error("{0}")]
+    Derived(Box<DerivedError>),
     /// A generator order names something the rule does not have.
     #[error("rule `{rule}`: `{name}` is not a kept or deleted generator")]
     BadGeneratorOrder {
@@ -183,7 +190,9 @@ impl Problem {
     pub fn new(schema: Arc<Schema>, mut init: CSet, rules: Vec<Rule>, goal: Goal) -> Result<Problem, ProblemError> {
         name_implied_parts(&mut init);
         let generator_order = vec![Vec::new(); rules.len()];
-        let p = Problem { schema, init, rules, goal, generator_order, named_elements: false, avoid: Vec::new() };
+        let derived = Arc::new(DerivedRelations::none(schema.clone()));
+        let p =
+            Problem { schema, init, rules, goal, generator_order, named_elements: false, avoid: Vec::new(), derived };
         p.check()?;
         Ok(p)
     }
@@ -218,6 +227,32 @@ impl Problem {
         self.avoid.extend(avoid.into_iter().filter(|g| !breaks_unique(g)));
         self.check()?;
         Ok(self)
+    }
+
+    /// Adds derived relations: checks that no rule writes them and gives the initial state its
+    /// derived facts.
+    ///
+    /// # Errors
+    /// [`ProblemError::Derived`] if a rule adds or deletes a derived fact, or the relations are
+    /// typed by another schema.
+    pub fn with_derived(mut self, derived: DerivedRelations) -> Result<Problem, ProblemError> {
+        let err = |e| ProblemError::Derived(Box::new(e));
+        if **derived.schema() != *self.schema {
+            return Err(ProblemError::SchemaMismatch { what: "the derived relations".into() });
+        }
+        for r in &self.rules {
+            derived.check_rule(r).map_err(err)?;
+        }
+        self.init = derived.close(&self.init);
+        self.derived = Arc::new(derived);
+        Ok(self)
+    }
+
+    /// The rules followed by one rule per derivation (cost 0, adding its fact): what a
+    /// relaxation reads, since it reaches derived facts by axiom actions of no cost.
+    pub fn rules_and_derivations(&self) -> Vec<Rule> {
+        let d = self.derived.derivations().iter().map(|d| d.rule().clone());
+        self.rules.iter().cloned().chain(d).collect()
     }
 
     /// Makes every initial label identify its element ([`Problem::named_elements`]).

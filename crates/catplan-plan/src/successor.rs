@@ -3,7 +3,9 @@
 //! arrays of part ids so a search node costs a few words, and turned back into [`Match`]es
 //! (variables read off the state) when a rewrite needs them.
 
+use crate::problem::Problem;
 use catplan_core::hom::Assignment;
+use catplan_core::Closure;
 use catplan_core::{
     AttrId, AttrTypeId, CSet, CompiledRule, Match, Morphism, ObId, Part, RewriteError, Rewritten, Rule, Value,
 };
@@ -25,6 +27,8 @@ pub type Successor = (usize, Box<[Part]>, Rewritten);
 /// The rules of a problem, compiled for matching.
 pub struct Successors<'p> {
     rules: &'p [Rule],
+    /// The problem's derived relations, recomputed in every successor.
+    closure: Option<Closure<'p>>,
     compiled: Vec<CompiledRule<'p>>,
     shapes: Vec<RuleShape>,
 }
@@ -56,7 +60,21 @@ impl<'p> Successors<'p> {
                 RuleShape { offsets, var_sources }
             })
             .collect();
-        Successors { rules, compiled, shapes }
+        Successors { rules, closure: None, compiled, shapes }
+    }
+
+    /// Compiles a problem's rules, and its derived relations, recomputed after every step.
+    pub fn for_problem(problem: &'p Problem) -> Successors<'p> {
+        let mut s = Successors::new(&problem.rules);
+        s.closure = (!problem.derived.is_empty()).then(|| problem.derived.compile());
+        s
+    }
+
+    /// Recomputes the derived facts of `x` (nothing without derived relations).
+    pub fn close(&self, x: &mut CSet) {
+        if let Some(c) = &self.closure {
+            c.close(x);
+        }
     }
 
     /// The rules.
@@ -154,7 +172,11 @@ impl<'p> Successors<'p> {
     /// As [`Rule::rewrite_found`] (only rules that compute attributes or have `forall`
     /// blocks can fail).
     pub fn apply(&self, x: &CSet, rule: usize, m: &Match) -> Result<Rewritten, RewriteError> {
-        self.compiled[rule].rewrite(x, m)
+        let mut rw = self.compiled[rule].rewrite(x, m)?;
+        if let Some(c) = &self.closure {
+            crate::derived::close_step(c, x, &mut rw);
+        }
+        Ok(rw)
     }
 
     /// Every successor of `x`: each valid match of each rule, flattened, with the rewrite. A

@@ -179,13 +179,14 @@ impl<'p> Replayer<'p> {
             rule: r.name.clone(),
             why: e.to_string(),
         })?;
-        self.state = rw.state;
+        self.state = self.problem.derived.close(&rw.state);
         self.cost += rw.cost;
         // Labels do not change matches or part ids: the same match rewrites the identified copy.
-        self.identified = r
+        let identified = r
             .rewrite(&self.identified, m)
             .map_err(|e| ValidationError::Rewrite { step, rule: r.name.clone(), why: e.to_string() })?
             .state;
+        self.identified = self.problem.derived.close(&identified);
         self.steps.push(st.clone());
         Ok(st)
     }

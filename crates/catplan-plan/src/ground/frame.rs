@@ -101,6 +101,7 @@ pub(super) fn frame_problem<'p>(
         generator_order: problem.generator_order.clone(),
         named_elements: problem.named_elements,
         avoid: problem.avoid.iter().map(goal).collect::<Result<_, _>>()?,
+        derived: Arc::new(catplan_core::DerivedRelations::none(fs.schema.clone())),
     };
     Ok(Frame { problem: Cow::Owned(framed), init: Cow::Owned(retype(init, &fs)) })
 }

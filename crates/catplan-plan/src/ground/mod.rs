@@ -147,6 +147,9 @@ impl GroundTask {
     /// The ground form of `problem` from its initial state `init` labelled as states are
     /// identified, or why it has none (also when `deadline` passes while it is built).
     pub(crate) fn new(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<GroundTask, &'static str> {
+        if !problem.derived.is_empty() {
+            return Err("derived relations are recomputed on C-sets");
+        }
         let changing = changing_attrs(problem);
         let frame = frame_problem(problem, init, &changing)?;
         let (fp, finit) = (&*frame.problem, &*frame.init);

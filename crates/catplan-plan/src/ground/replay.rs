@@ -13,7 +13,7 @@ use catplan_core::{CSet, Part};
 /// Replays ground actions from the labelled initial state: each action's match, its facts
 /// found again in the replayed state by their legs (frame parts keep their ids).
 pub(crate) fn replay(problem: &Problem, task: &GroundTask, actions: &[u32]) -> Result<Plan, PlanError> {
-    let succ = Successors::new(&problem.rules);
+    let succ = Successors::for_problem(problem);
     let mut full = problem.init.clone();
     let (mut steps, mut cost) = (Vec::new(), 0.0);
     for (i, &a) in actions.iter().enumerate() {
@@ -45,6 +45,7 @@ pub(crate) fn replay(problem: &Problem, task: &GroundTask, actions: &[u32]) -> R
             r.rewrite(&full, &m).map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?;
         cost += rw.cost;
         full = rw.state;
+        succ.close(&mut full);
     }
     if !GoalChecker::new(&problem.goal).holds(&full) {
         return Err(PlanError::Internal("the ground plan does not reach the goal".into()));

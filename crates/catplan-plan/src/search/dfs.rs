@@ -26,7 +26,7 @@ pub(crate) fn search(
     progress: &mut dyn FnMut(&Progress),
 ) -> Result<SearchResult, PlanError> {
     let mut budget = Budget::new(&config.limits);
-    let succ = Successors::new(&problem.rules);
+    let succ = Successors::for_problem(problem);
     let goal = GoalChecker::new(&problem.goal);
     let pinned = problem.identifying_labels();
     let init = keep_labels(&problem.init, &pinned);

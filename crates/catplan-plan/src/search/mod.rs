@@ -206,7 +206,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         budget: Budget,
         progress: &'c mut dyn FnMut(&Progress),
     ) -> Result<Engine<'p, 'c>, PlanError> {
-        let succ = Successors::new(&problem.rules);
+        let succ = Successors::for_problem(problem);
         let goal = GoalChecker::new(&problem.goal);
         let pinned = problem.identifying_labels();
         let init = keep_labels(&problem.init, &pinned);
@@ -214,7 +214,7 @@ impl<'p, 'c> Engine<'p, 'c> {
         if matches!(config.algorithm, Algorithm::Gbfs | Algorithm::LazyGbfs) {
             heuristic.use_unit_costs();
         }
-        let mut store = StateStore::new(config.dedupe).with_rigid_seed(&init, &problem.rules);
+        let mut store = StateStore::new(config.dedupe).with_rigid_seed(&init, &problem.rules_and_derivations());
         let Lookup::New(root) = store.insert(init) else { unreachable!("the store starts empty") };
         let facts = vec![heuristic.relaxation().map(|r| r.init_facts())];
         let nodes = vec![NodeInfo {
@@ -620,11 +620,13 @@ pub(crate) fn replay_hops(
         let rw =
             rule.rewrite(&full, &m).map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?;
         full = rw.state;
+        succ.close(&mut full);
         cost += rw.cost;
         strip = rule
             .rewrite(&strip, &m)
             .map_err(|e| PlanError::Internal(format!("step {} does not replay: {e}", i + 1)))?
             .state;
+        succ.close(&mut strip);
         if let Some(to) = hop.to {
             phi = if same_tables(to, &strip) {
                 None

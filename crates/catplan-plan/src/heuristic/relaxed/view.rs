@@ -17,7 +17,7 @@
 //! estimates that read the state itself ([`super::super::Fallback`]).
 
 use crate::problem::{Goal, Problem};
-use catplan_core::{CSet, Morphism, Rule, Schema, SchemaBuilder};
+use catplan_core::{CSet, DerivedRelations, Morphism, Rule, Schema, SchemaBuilder};
 use std::borrow::Cow;
 use std::sync::Arc;
 
@@ -26,7 +26,7 @@ pub(in crate::heuristic) fn relaxed_view<'p>(
     problem: &'p Problem,
     init: &'p CSet,
 ) -> Result<(Cow<'p, Problem>, Cow<'p, CSet>), String> {
-    let flat = conditional_effects(&problem.rules);
+    let flat = with_axioms(problem, conditional_effects(&problem.rules));
     let all = flat.as_deref().unwrap_or(&problem.rules);
     if let Some(r) = all.iter().find(|r| !r.r().is_monic()) {
         return Err(format!("rule `{}` merges kept elements", r.name));
@@ -58,6 +58,7 @@ pub(in crate::heuristic) fn relaxed_view<'p>(
         generator_order: generator_orders(problem, rules_len),
         named_elements: problem.named_elements,
         avoid: Vec::new(),
+        derived: Arc::new(DerivedRelations::none(rs.clone())),
     };
     Ok((Cow::Owned(view), Cow::Owned(retype(init, &rs))))
 }
@@ -82,6 +83,18 @@ fn conditional_effects(rules: &[Rule]) -> Option<Vec<Rule>> {
     Some(bases.chain(blocks).collect())
 }
 
+/// Where the problem has derived relations: its rules (and blocks) followed by each
+/// derivation as a rule of cost 0 that adds its fact, Fast Downward's relaxation of axioms.
+/// Their negative conditions are relaxed as any rule's; the view itself derives nothing.
+fn with_axioms(problem: &Problem, flat: Option<Vec<Rule>>) -> Option<Vec<Rule>> {
+    if problem.derived.is_empty() {
+        return flat;
+    }
+    let mut rules = flat.unwrap_or_else(|| problem.rules.clone());
+    rules.extend(problem.derived.derivations().iter().map(|d| d.rule().clone()));
+    Some(rules)
+}
+
 /// Per rule, the index in the view of its first block's rule ([`conditional_effects`]).
 pub(in crate::heuristic) fn first_blocks(rules: &[Rule]) -> Vec<usize> {
     let mut next = rules.len();
@@ -97,7 +110,8 @@ pub(in crate::heuristic) fn first_blocks(rules: &[Rule]) -> Vec<usize> {
 
 /// `problem` with other rules (each rule beyond the problem's prints in the default order).
 fn with_rules(problem: &Problem, rules: Vec<Rule>) -> Problem {
-    Problem { generator_order: generator_orders(problem, rules.len()), rules, ..problem.clone() }
+    let derived = Arc::new(DerivedRelations::none(problem.schema.clone()));
+    Problem { generator_order: generator_orders(problem, rules.len()), rules, derived, ..problem.clone() }
 }
 
 /// The problem's generator orders for `n` rules (the default order past its own).
