@@ -79,6 +79,14 @@ pub enum DerivedError {
         /// The relation whose absence it reads.
         through: String,
     },
+    /// A rule given as a derivation does more than add one fact.
+    #[error("rule `{rule}` is no derivation: {why}")]
+    NotADerivation {
+        /// The rule.
+        rule: String,
+        /// What else it does.
+        why: String,
+    },
     /// A rule adds or deletes a derived fact.
     #[error("rule `{rule}` {verb} a `{ob}`, which is derived: only its derivations make one")]
     RuleWrites {
@@ -131,6 +139,48 @@ impl Derivation {
             }
         }
         let rule = adding_rule(name, ob, &body, &head);
+        Ok(Derivation { ob, head, rule })
+    }
+
+    /// The derivation a rule states when it keeps all it matches and adds exactly one fact of
+    /// a fact type (and nothing else): its left side is the body, its NACs the negative
+    /// conditions, its match options and guards those of the derivation.
+    ///
+    /// # Errors
+    /// [`DerivedError::NotADerivation`] naming what else the rule does; [`DerivedError`] as
+    /// [`Derivation::new`] for the fact type.
+    pub fn from_rule(rule: &Rule) -> Result<Derivation, DerivedError> {
+        let s = rule.lhs().schema().clone();
+        let not = |why: &str| DerivedError::NotADerivation { rule: rule.name.clone(), why: why.to_string() };
+        if !rule.blocks().is_empty() || !rule.updates.is_empty() {
+            return Err(not("it has forall blocks or updates"));
+        }
+        if s.obs().any(|o| rule.lhs().n_parts(o) != rule.glue().n_parts(o)) {
+            return Err(not("it deletes"));
+        }
+        if !rule.r().is_monic() {
+            return Err(not("it merges"));
+        }
+        let mut added = s.obs().flat_map(|o| {
+            let kept: FxHashSet<Part> = rule.glue().parts(o).map(|k| rule.r().at(o, k)).collect();
+            rule.rhs().parts(o).filter(move |p| !kept.contains(p)).map(move |p| (o, p))
+        });
+        let (Some((ob, fact)), None) = (added.next(), added.next()) else {
+            return Err(not("it does not add exactly one part"));
+        };
+        check_fact_type(&s, ob)?;
+        let head = s
+            .homs_out(ob)
+            .iter()
+            .map(|&h| {
+                let (t, y) = (s.hom(h).codom, rule.rhs().subpart(fact, h));
+                let k = rule.glue().parts(t).find(|&k| rule.r().at(t, k) == y).expect("a new fact's legs are kept");
+                rule.l().at(t, k)
+            })
+            .collect();
+        let mut rule = rule.clone().without_keys();
+        rule.cost = 0.0;
+        rule.cost_expr = None;
         Ok(Derivation { ob, head, rule })
     }
 

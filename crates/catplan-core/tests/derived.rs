@@ -195,3 +195,24 @@ proptest! {
         prop_assert_eq!(pairs(&z, "Apart"), pairs(&y, "Apart"));
     }
 }
+
+#[test]
+fn a_rule_that_only_adds_one_fact_is_a_derivation() {
+    let s = schema();
+    let d = &transitive_closure(&s)[1];
+    let again = Derivation::from_rule(d.rule()).unwrap();
+    assert_eq!((again.ob(), again.head()), (d.ob(), d.head()));
+    let rel = DerivedRelations::new(s.clone(), vec![transitive_closure(&s)[0].clone(), again]).unwrap();
+    let y = rel.close(&with_pairs(&s, 3, "E", &[(0, 1), (1, 2)]));
+    assert_eq!(pairs(&y, "Path"), [(0, 1), (1, 2), (0, 2)].into_iter().collect());
+    // A rule that adds a vertex (something points at vertices), or adds nothing, is no derivation.
+    let l = with_pairs(&s, 2, "E", &[]);
+    let r = with_pairs(&s, 3, "E", &[]);
+    let incl = Morphism::new(&l, &r, vec![vec![0, 1], vec![], vec![], vec![]], vec![]).unwrap();
+    let vertex = Rule::new("vertex", l.clone(), l.clone(), r, Morphism::identity(&l), incl).unwrap();
+    let err = Derivation::from_rule(&vertex).unwrap_err();
+    assert!(matches!(err, DerivedError::NotAFact { .. }), "{err}");
+    let id = Rule::new("id", l.clone(), l.clone(), l.clone(), Morphism::identity(&l), Morphism::identity(&l)).unwrap();
+    let err = Derivation::from_rule(&id).unwrap_err();
+    assert!(matches!(err, DerivedError::NotADerivation { .. }), "{err}");
+}

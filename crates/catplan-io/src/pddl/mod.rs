@@ -25,6 +25,7 @@
 //! assert_eq!(task.ipc_plan(&result.steps), "(turn-on b)\n; cost = 1 (unit cost)\n");
 //! ```
 
+mod axioms;
 mod blocks;
 mod cat;
 mod condition;
@@ -95,13 +96,17 @@ impl Default for LoadOptions {
 /// As [`load`].
 pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> Result<PddlTask, PddlError> {
     let d = catplan_pddl::parse_domain(domain_src).map_err(|e| PddlError::syntax(PddlFile::Domain, e))?;
+    let d = axioms::lift_universals(&d);
     let p = catplan_pddl::parse_problem(problem_src).map_err(|e| PddlError::syntax(PddlFile::Problem, e))?;
     let task = normalize::normalize(&d, domain_src, &p, problem_src)?;
     let compat = lower::Compat::new(&task);
     let protos = variants::all_protos(&task, &compat, domain_src)?;
     let goal = lower::goal_proto(&task, &compat, problem_src)?;
     let blocks = blocks::lower_all(&task, &protos, domain_src)?;
-    let t = translate::translate(&task, protos, blocks, goal.as_ref(), options.identify_objects);
+    let t = translate::translate(&task, protos, blocks, goal.as_ref(), options.identify_objects).map_err(|e| {
+        let span = d.derived.first().map_or(d.span, |r| r.span);
+        PddlError::at(PddlErrorKind::Unsupported, PddlFile::Domain, domain_src, span, e.to_string())
+    })?;
     Ok(PddlTask {
         problem: t.problem,
         domain_name: task.domain_name.clone(),

@@ -119,6 +119,9 @@ pub(crate) struct NAction {
     /// The static function whose value the action costs, `(increase (total-cost) (f ...))`
     /// (a predicate of [`NTask::functions`]; its atom is one of the precondition's).
     pub(crate) cost_fn: Option<usize>,
+    /// Whether this is a rule of a derived predicate (`:derived`), whose one added atom is
+    /// the derived fact: it becomes a derivation, not a rule of the problem.
+    pub(crate) axiom: bool,
     pub(crate) span: Span,
 }
 
@@ -278,6 +281,15 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
             a.cost = 0.0;
         }
     }
+    let derived = read_derived(&decls, &dc, d)?;
+    check_derived_unwritten(&dc, &actions, &derived, &preds)?;
+    if let Some(a) = init.iter().find(|a| derived[a.pred]) {
+        let msg = format!("derived predicate `{}` is in the initial state: only its rules make it hold", preds[a.pred].name);
+        return Err(pc.err(PddlErrorKind::Type, p.span, msg));
+    }
+    for r in &d.derived {
+        actions.extend(derived_rule(&decls, &dc, r, n_constants, &is_function)?);
+    }
     let mut goal = Reader::goal(&decls, &pc);
     if let Some(g) = &p.goal {
         // Universal goals are negative conditions; a goal is one pattern, so one disjunct.
@@ -300,6 +312,65 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
         functions: Functions { is_function, values },
         ancestors,
     })
+}
+
+/// Per predicate, whether it is derived; checks that each rule's head is a declared predicate
+/// with as many parameters.
+fn read_derived(decls: &Decls<'_>, dc: &Ctx<'_>, d: &Domain) -> Result<Vec<bool>, PddlError> {
+    let mut derived = vec![false; decls.preds.len()];
+    for r in &d.derived {
+        let name = &r.head.name;
+        let Some(&p) = decls.pred_index.get(name.as_str()) else {
+            let msg = format!("derived predicate `{name}` is not declared in `(:predicates`");
+            return Err(dc.err(PddlErrorKind::Undeclared, name.span(), msg));
+        };
+        let want = decls.preds[p].args.len();
+        if r.head.parameters.len() != want {
+            let msg = format!("derived predicate `{name}` has {want} parameters, this rule gives {}", r.head.parameters.len());
+            return Err(dc.err(PddlErrorKind::Type, r.head.span, msg));
+        }
+        derived[p] = true;
+    }
+    Ok(derived)
+}
+
+/// Refuses an action that adds or deletes a derived predicate (only its rules make it hold).
+fn check_derived_unwritten(dc: &Ctx<'_>, actions: &[NAction], derived: &[bool], preds: &[NPred]) -> Result<(), PddlError> {
+    for a in actions {
+        let whens = a.when.iter().flat_map(|w| w.add.iter().chain(&w.del));
+        let blocks = a.forall.iter().flat_map(|f| f.add.iter().chain(&f.del));
+        if let Some(x) = a.add.iter().chain(&a.del).chain(whens).chain(blocks).find(|x| derived[x.pred]) {
+            let msg = format!(
+                "action `{}` changes derived predicate `{}`: only its rules make it hold",
+                a.name, preds[x.pred].name
+            );
+            return Err(dc.err(PddlErrorKind::Unsupported, a.span, msg));
+        }
+    }
+    Ok(())
+}
+
+/// The rules of one `(:derived (p ?x ...) condition)`: read as an action with the head's
+/// parameters, the condition as its precondition and the head atom as its one effect, one
+/// per disjunct of the condition; marked as axioms, of no cost.
+fn derived_rule(
+    decls: &Decls<'_>,
+    dc: &Ctx<'_>,
+    r: &catplan_pddl::DerivedRule,
+    n_constants: usize,
+    is_function: &[bool],
+) -> Result<Vec<NAction>, PddlError> {
+    let args = r.head.parameters.iter().map(|p| catplan_pddl::Term::Variable(p.name.clone())).collect();
+    let head = Atom { predicate: r.head.name.clone(), args, span: r.head.span };
+    let action = catplan_pddl::Action {
+        name: r.head.name.clone(),
+        parameters: r.head.parameters.clone(),
+        precondition: Some(r.condition.clone()),
+        effect: Some(Effect::Add(head)),
+        span: r.span,
+    };
+    let (copies, _) = read_action(decls, dc, &action, n_constants, is_function)?;
+    Ok(copies.into_iter().map(|a| NAction { axiom: true, cost: 0.0, ..a }).collect())
 }
 
 /// The types with their parents, the index of their names, and their ancestors.
@@ -411,6 +482,7 @@ fn read_action(
                 forall: forall.clone(),
                 cost: cost.unwrap_or(1.0),
                 cost_fn,
+                axiom: false,
                 span: a.span,
             }
         })

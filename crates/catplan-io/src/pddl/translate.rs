@@ -7,6 +7,7 @@ use super::lower::{minimal_types, GoalProto, Nac, Var};
 use super::names::{capitalised, cat_ident, Names};
 use super::normalize::{NAtom, NTask};
 use super::variants::Proto;
+use catplan_core::{Derivation, DerivedError, DerivedRelations};
 use catplan_core::{
     AttrId, CSet, Expr, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, Value, ValueType, UNDEF,
 };
@@ -127,7 +128,7 @@ pub(crate) fn translate(
     blocks: Vec<Vec<BlockProto>>,
     goal: Option<&GoalProto>,
     identify_objects: bool,
-) -> Translated {
+) -> Result<Translated, DerivedError> {
     let n_types = task.types.len();
     let n_preds = task.preds.len();
     // What is used: predicates of rules and the goal, types of variables and legs.
@@ -303,6 +304,7 @@ pub(crate) fn translate(
     let mut rule_names = Names::new();
     let mut rules = Vec::new();
     let mut infos = Vec::new();
+    let mut derivations = Vec::new();
     for (proto, blocks) in protos.into_iter().zip(blocks) {
         let base = cat_ident(&task.actions[proto.action].name.to_lowercase());
         let name = rule_names.fresh(&base);
@@ -311,14 +313,22 @@ pub(crate) fn translate(
             gen_names.reserve(schema.ob_name(o));
         }
         let gens: Vec<String> = proto.cond.vars.iter().map(|v| gen_names.fresh(&cat_ident(&v.name))).collect();
-        rules.push(build_rule(task, &layout, &schema, (&proto, &blocks), &name, &gens));
+        let rule = build_rule(task, &layout, &schema, (&proto, &blocks), &name, &gens);
+        if task.actions[proto.action].axiom {
+            derivations.push(Derivation::from_rule(&rule)?);
+            continue;
+        }
+        rules.push(rule);
         infos.push(RuleInfo { proto, name, gens, blocks });
     }
 
     // The goal: its objects (pinned to their labels) and atoms; each negative atom a
     // forbidden extension.
     let goal = build_goal(task, &layout, &schema, goal);
-    let mut problem = Problem::new(schema, init, rules, goal).expect("the translation builds a valid problem");
+    let derived = DerivedRelations::new(schema.clone(), derivations)?;
+    let mut problem = Problem::new(schema, init, rules, goal)
+        .and_then(|p| p.with_derived(derived))
+        .expect("the translation builds a valid problem");
     if identify_objects {
         // States are sets of facts about named objects, as in PDDL (PDDL.md, "Identity of states").
         problem = problem.with_named_elements();
@@ -332,7 +342,7 @@ pub(crate) fn translate(
         }
         problem = problem.with_generator_order(i, order).expect("generators are labelled");
     }
-    Translated { problem, layout, rules: infos }
+    Ok(Translated { problem, layout, rules: infos })
 }
 
 /// The most specific type that is an ancestor of every alternative (`object` at worst).
