@@ -52,9 +52,10 @@ impl Lift<'_> {
     /// around it.
     fn condition(&mut self, c: &Condition, positive: bool, scope: &[TypedName]) -> Condition {
         match c {
-            Condition::And { parts, span } => {
-                Condition::And { parts: parts.iter().map(|p| self.condition(p, positive, scope)).collect(), span: *span }
-            }
+            Condition::And { parts, span } => Condition::And {
+                parts: parts.iter().map(|p| self.condition(p, positive, scope)).collect(),
+                span: *span,
+            },
             Condition::Or { parts, span } => {
                 Condition::Or { parts: parts.iter().map(|p| self.condition(p, positive, scope)).collect(), span: *span }
             }
@@ -142,7 +143,9 @@ fn needs_negative(c: &Condition, positive: bool) -> bool {
             Condition::Forall { body, .. } | Condition::Exists { body, .. } => stack.push((body, pos)),
             Condition::And { parts, .. } | Condition::Or { parts, .. } => stack.extend(parts.iter().map(|p| (p, pos))),
             Condition::Not { condition, .. } => stack.push((condition, !pos)),
-            Condition::Imply { antecedent, consequent, .. } => stack.extend([(&**antecedent, !pos), (&**consequent, pos)]),
+            Condition::Imply { antecedent, consequent, .. } => {
+                stack.extend([(&**antecedent, !pos), (&**consequent, pos)])
+            }
             _ => {}
         }
     }

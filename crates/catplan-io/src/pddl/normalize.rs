@@ -284,7 +284,8 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
     let derived = read_derived(&decls, &dc, d)?;
     check_derived_unwritten(&dc, &actions, &derived, &preds)?;
     if let Some(a) = init.iter().find(|a| derived[a.pred]) {
-        let msg = format!("derived predicate `{}` is in the initial state: only its rules make it hold", preds[a.pred].name);
+        let msg =
+            format!("derived predicate `{}` is in the initial state: only its rules make it hold", preds[a.pred].name);
         return Err(pc.err(PddlErrorKind::Type, p.span, msg));
     }
     for r in &d.derived {
@@ -326,7 +327,10 @@ fn read_derived(decls: &Decls<'_>, dc: &Ctx<'_>, d: &Domain) -> Result<Vec<bool>
         };
         let want = decls.preds[p].args.len();
         if r.head.parameters.len() != want {
-            let msg = format!("derived predicate `{name}` has {want} parameters, this rule gives {}", r.head.parameters.len());
+            let msg = format!(
+                "derived predicate `{name}` has {want} parameters, this rule gives {}",
+                r.head.parameters.len()
+            );
             return Err(dc.err(PddlErrorKind::Type, r.head.span, msg));
         }
         derived[p] = true;
@@ -335,7 +339,12 @@ fn read_derived(decls: &Decls<'_>, dc: &Ctx<'_>, d: &Domain) -> Result<Vec<bool>
 }
 
 /// Refuses an action that adds or deletes a derived predicate (only its rules make it hold).
-fn check_derived_unwritten(dc: &Ctx<'_>, actions: &[NAction], derived: &[bool], preds: &[NPred]) -> Result<(), PddlError> {
+fn check_derived_unwritten(
+    dc: &Ctx<'_>,
+    actions: &[NAction],
+    derived: &[bool],
+    preds: &[NPred],
+) -> Result<(), PddlError> {
     for a in actions {
         let whens = a.when.iter().flat_map(|w| w.add.iter().chain(&w.del));
         let blocks = a.forall.iter().flat_map(|f| f.add.iter().chain(&f.del));

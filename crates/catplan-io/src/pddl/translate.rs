@@ -7,10 +7,10 @@ use super::lower::{minimal_types, GoalProto, Nac, Var};
 use super::names::{capitalised, cat_ident, Names};
 use super::normalize::{NAtom, NTask};
 use super::variants::Proto;
-use catplan_core::{Derivation, DerivedError, DerivedRelations};
 use catplan_core::{
     AttrId, CSet, Expr, HomId, Morphism, ObId, ObSet, Part, Rule, Schema, SchemaBuilder, Value, ValueType, UNDEF,
 };
+use catplan_core::{Derivation, DerivedError, DerivedRelations};
 use catplan_plan::{Forbid, Goal, Pin, Problem};
 use std::sync::Arc;
 
