@@ -116,8 +116,24 @@ pub enum SchemaDecl {
     Eq(EqDecl),
     /// `unique Ob(leg1, leg2)`
     Unique(UniqueDecl),
+    /// `derived R { keep { } add { } forbid { } where ... nonmonic ... }`: one derivation of
+    /// the derived relation `R`.
+    Derived(DerivedDecl),
     /// A declaration that could not be parsed (already reported).
     Error(Span),
+}
+
+/// `derived R { ... }`: every match of the `keep` pattern (its `forbid` blocks and `where`
+/// guards respected) derives the one `R` its `add` block declares. `R`'s facts are never
+/// stored or written by rules; every state holds the least fixpoint of its derivations.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DerivedDecl {
+    /// The derived relation (an object type of the schema).
+    pub relation: Ident,
+    /// The derivation's clauses, as a rule's (`keep`, `add`, `forbid`, `where`, `nonmonic`).
+    pub clauses: Vec<RuleClause>,
+    /// The whole declaration.
+    pub span: Span,
 }
 
 /// `ob A, B, C`: object types (tables).

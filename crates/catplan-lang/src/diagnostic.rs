@@ -254,6 +254,13 @@ pub mod codes {
     /// rule matches, keeps or adds).
     pub const BAD_FORALL: &str = "E0252";
 
+    /// A `derived` declaration that is no derivation of its relation.
+    pub const BAD_DERIVATION: &str = "E0253";
+    /// Derived relations that depend on their own absence.
+    pub const UNSTRATIFIED: &str = "E0254";
+    /// A rule that adds or deletes a derived fact.
+    pub const WRITES_DERIVED: &str = "E0255";
+
     /// Every code above with a one-line summary, in order; `docs/diagnostics.md` follows it.
     pub const ALL: &[(&str, &str)] = &[
         (UNEXPECTED_CHAR, "unexpected character"),
@@ -323,6 +330,9 @@ pub mod codes {
         (INVALID_PATTERN, "goal breaks the schema"),
         (RULE_LISTED_TWICE, "rule listed twice"),
         (BAD_FORALL, "forall block does not extend its rule"),
+        (BAD_DERIVATION, "derivation does not derive its relation"),
+        (UNSTRATIFIED, "negation through recursion"),
+        (WRITES_DERIVED, "rule writes a derived fact"),
     ];
 }
 

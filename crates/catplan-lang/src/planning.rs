@@ -53,8 +53,12 @@ pub fn to_plan_problem(module: &Module, decl: &ProblemDecl) -> Result<Problem, P
         forbid: Vec::new(),
         guards: Vec::new(),
     });
+    let derived = module.schema(&decl.schema).map(|s| (*s.derived).clone());
     let mut problem =
         Problem::new(schema, init, defs.iter().map(|d| d.rule.clone()).collect(), goal)?.with_avoid(avoid.collect())?;
+    if let Some(d) = derived.filter(|d| !d.is_empty()) {
+        problem = problem.with_derived(d)?;
+    }
     if decl.named {
         problem = problem.with_named_elements();
     }

@@ -86,7 +86,17 @@ impl Printer {
         if !s.extends.is_empty() {
             let _ = write!(head, " extends {}", names(&s.extends));
         }
-        self.braced(&head, |p| s.decls.iter().for_each(|d| p.line(&schema_decl(d))));
+        self.braced(&head, |p| {
+            for d in &s.decls {
+                match d {
+                    SchemaDecl::Derived(dd) => {
+                        let head = format!("derived {}", dd.relation.text);
+                        p.braced(&head, |p| dd.clauses.iter().for_each(|c| p.rule_clause(c)));
+                    }
+                    other => p.line(&schema_decl(other)),
+                }
+            }
+        });
     }
 
     fn stmts(&mut self, body: &Body) {
@@ -152,6 +162,7 @@ fn schema_decl(decl: &SchemaDecl) -> String {
             format!("eq {}:{domain} {} = {}", e.name.text, path(&e.lhs), path(&e.rhs))
         }
         SchemaDecl::Unique(u) => format!("unique {}({})", u.ob.text, names(&u.legs)),
+        SchemaDecl::Derived(d) => format!("derived {} {{ ... }}", d.relation.text),
         SchemaDecl::Error(_) => "# <error>".to_string(),
     }
 }

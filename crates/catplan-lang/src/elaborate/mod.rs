@@ -10,6 +10,7 @@ mod apart;
 mod condition;
 mod context;
 mod cost;
+mod derived;
 mod expr;
 mod forall;
 mod instance;

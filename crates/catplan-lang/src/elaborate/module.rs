@@ -3,7 +3,7 @@
 //! relative to the importing file and refuses cycles.
 
 use super::context::{quoted_list, Cx};
-use super::{instance, problem, rule, schema};
+use super::{derived, instance, problem, rule, schema};
 use crate::ast::{self, Item};
 use crate::diagnostic::{codes, Diagnostic};
 use crate::span::{FileId, SourceMap, Span};
@@ -58,6 +58,9 @@ pub struct SchemaDef {
     pub extends: Vec<String>,
     /// The schema.
     pub schema: Arc<Schema>,
+    /// Its derived relations (`derived R { ... }`, its own and those of the schemas it
+    /// extends), stratified.
+    pub derived: Arc<catplan_core::DerivedRelations>,
     /// Where its name was written.
     pub span: Span,
 }
@@ -512,6 +515,7 @@ fn elaborate_items(cx: &mut Cx<'_>, files: &[(FileId, ast::File)]) -> Module {
     }
     let mut module = Module::default();
     schema::elaborate_all(cx, &mut items, &unique, &mut module);
+    derived::elaborate_all(cx, &items, &unique, &mut module);
     for item in &unique {
         if let Item::Instance(i) = item {
             match instance::elaborate(cx, &items, &module, i) {
@@ -527,7 +531,10 @@ fn elaborate_items(cx: &mut Cx<'_>, files: &[(FileId, ast::File)]) -> Module {
     for item in &unique {
         if let Item::Rule(r) = item {
             match rule::elaborate(cx, &items, &module, r, &problems) {
-                Some(def) => module.rules.push(def),
+                Some(def) if !derived::rule_writes_derived(cx, &module, &def) => module.rules.push(def),
+                Some(_) => {
+                    items.failed.insert(r.name.text.clone());
+                }
                 None => {
                     items.failed.insert(r.name.text.clone());
                 }

@@ -58,6 +58,7 @@ impl Pass<'_, '_> {
                     name: s.name.text.clone(),
                     extends: s.extends.iter().map(|e| e.text.clone()).collect(),
                     schema: schema.clone(),
+                    derived: Arc::new(catplan_core::DerivedRelations::none(schema.clone())),
                     span: s.name.span,
                 });
             }

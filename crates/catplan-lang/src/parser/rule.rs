@@ -20,11 +20,17 @@ impl Parser {
         let start = self.bump().span;
         let name = self.ident("a rule name")?;
         let schema = self.schema_annotation("rule", &name)?;
-        let style = ListStyle { sep: Sep::Free, closers: &[], keywords: &RULE_KEYWORDS };
-        let (clauses, _) = self.braced(style, Parser::rule_clause, |s| Some(RuleClause::Error(s)))?;
+        let clauses = self.rule_body()?;
         let rule = Rule { name, schema, clauses, span: self.span_from(start) };
         self.check_single_cost(&rule);
         Ok(rule)
+    }
+
+    /// `{ clauses }` of a rule (or a derivation).
+    pub(crate) fn rule_body(&mut self) -> PResult<Vec<RuleClause>> {
+        let style = ListStyle { sep: Sep::Free, closers: &[], keywords: &RULE_KEYWORDS };
+        let (clauses, _) = self.braced(style, Parser::rule_clause, |s| Some(RuleClause::Error(s)))?;
+        Ok(clauses)
     }
 
     fn rule_clause(&mut self) -> PResult<RuleClause> {

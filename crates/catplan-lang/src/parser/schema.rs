@@ -2,14 +2,14 @@
 
 use super::{ListStyle, PResult, Parser, Reported, Sep};
 use crate::ast::{
-    AttrDecl, AttrTypeDecl, EqDecl, HomDecl, Ident, ObDecl, Path, PrimType, Schema, SchemaDecl, UniqueDecl,
+    AttrDecl, AttrTypeDecl, DerivedDecl, EqDecl, HomDecl, Ident, ObDecl, Path, PrimType, Schema, SchemaDecl, UniqueDecl,
 };
 use crate::diagnostic::{codes, Diagnostic};
 use crate::suggest::did_you_mean;
 use crate::token::TokenKind;
 
 /// The keywords that start a schema declaration.
-pub(crate) const SCHEMA_KEYWORDS: [&str; 6] = ["ob", "hom", "attrtype", "attr", "eq", "unique"];
+pub(crate) const SCHEMA_KEYWORDS: [&str; 7] = ["ob", "hom", "attrtype", "attr", "eq", "unique", "derived"];
 
 const HOM_HELP: &str = "a morphism is declared as `hom name : Domain -> Codomain`";
 const ATTR_HELP: &str = "an attribute is declared as `attr name : Object -> AttrType`";
@@ -39,8 +39,17 @@ impl Parser {
             "attr" => self.attr_decl().map(SchemaDecl::Attr),
             "eq" => self.eq_decl().map(SchemaDecl::Eq),
             "unique" => self.unique_decl().map(SchemaDecl::Unique),
+            "derived" => self.derived_decl().map(SchemaDecl::Derived),
             _ => Err(self.unknown_keyword(codes::UNKNOWN_SCHEMA_DECL, "schema declaration", &SCHEMA_KEYWORDS)),
         }
+    }
+
+    /// `derived R { clauses }`, the clauses as a rule's.
+    fn derived_decl(&mut self) -> PResult<DerivedDecl> {
+        let start = self.bump().span;
+        let relation = self.ident("the derived relation's object type")?;
+        let clauses = self.rule_body()?;
+        Ok(DerivedDecl { relation, clauses, span: self.span_from(start) })
     }
 
     fn ob_decl(&mut self) -> PResult<ObDecl> {
