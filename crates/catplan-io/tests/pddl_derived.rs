@@ -168,3 +168,19 @@ fn philosophers_import_and_their_plans_are_val_valid() {
         check_plan(&task, &r, (&dp, &pp), val.as_deref(), name);
     }
 }
+
+#[test]
+fn the_cat_file_of_a_derived_task_plans_the_same_optimal_cost() {
+    for (name, p, optimal) in hand_made() {
+        let task = load(LIGHTS, &p).unwrap();
+        let text = catplan_io::pddl::to_cat(&task);
+        assert!(text.contains("  derived powered {"), "{name}:\n{text}");
+        let loaded = catplan_lang::load_source("imported.cat", text.as_str());
+        let shown = catplan_lang::render_all(&loaded.sources, &loaded.diagnostics);
+        assert!(!catplan_lang::has_errors(&loaded.diagnostics), "{name}: {shown}\n{text}");
+        let back = catplan_lang::to_plan_problem(&loaded.module, &loaded.module.problems[0]).unwrap();
+        assert_eq!(back.derived.derivations().len(), task.problem.derived.derivations().len(), "{name}");
+        let r = plan(&back, &SearchConfig::new(Algorithm::Astar, HeuristicKind::HMax)).unwrap();
+        assert_eq!(r.cost, optimal, "{name}:\n{text}");
+    }
+}

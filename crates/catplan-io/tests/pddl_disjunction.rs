@@ -7,7 +7,7 @@
 
 mod pddl_support;
 
-use catplan_io::pddl::{load, PddlErrorKind, PddlTask};
+use catplan_io::pddl::{load, PddlTask};
 use catplan_plan::{plan, validate, Algorithm, HeuristicKind, SearchConfig, Status};
 use pddl_support::*;
 use std::path::{Path, PathBuf};
@@ -152,16 +152,21 @@ fn every_pathways_problem_imports_and_its_plans_are_val_valid() {
 }
 
 #[test]
-fn a_forall_that_needs_a_negative_literal_inside_is_refused_at_its_place() {
+fn a_forall_that_needs_a_negative_literal_inside_becomes_a_derived_predicate() {
     // miconic-fulladl's `stop`: "every conflicting passenger is served or not here" negated is
-    // "some conflicting passenger is not served and here", a negative condition inside one.
+    // "some conflicting passenger is not served and here", a negative condition inside one: it
+    // becomes an auxiliary derived predicate (as Fast Downward's translator makes it), and so do
+    // the goal's universal conditions.
+    let val = validate_tool();
     let dir = ipc_dir().join("miconic-fulladl");
-    let d = std::fs::read_to_string(dir.join("domain.pddl")).unwrap();
-    let p = std::fs::read_to_string(dir.join("f1-0.pddl")).unwrap();
-    let e = load(&d, &p).expect_err("refused");
-    assert_eq!(e.kind, PddlErrorKind::Unsupported);
-    assert!(e.message.contains("in the precondition of `stop`"), "{e}");
-    assert!(e.message.starts_with("universal conditions (`forall`"), "{e}");
+    let (dp, pp) = (dir.join("domain.pddl"), dir.join("f1-0.pddl"));
+    let d = std::fs::read_to_string(&dp).unwrap();
+    let p = std::fs::read_to_string(&pp).unwrap();
+    let task = load(&d, &p).unwrap_or_else(|e| panic!("{}", e.render("domain.pddl", &d)));
+    assert!(!task.problem.derived.is_empty());
+    let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, false, 60);
+    assert!(r.solved(), "{:?}", r.status);
+    check_plan(&task, &r, (&dp, &pp), val.as_deref(), "miconic-fulladl f1-0");
 }
 
 #[test]

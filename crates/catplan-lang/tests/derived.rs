@@ -75,13 +75,16 @@ fn derivations_elaborate_into_strata() {
 #[test]
 fn plans_see_derived_facts_in_rules_and_goals() {
     // c is dark until a wire reaches it from the powered part: one wire, then switch on.
-    let lit_c = format!("{GRID}\nproblem p : Grid {{\n  init start\n  rules wire, switch_on\n  goal {{ l : Lit {{ lit = @c }} }}\n}}\n");
+    let lit_c = format!(
+        "{GRID}\nproblem p : Grid {{\n  init start\n  rules wire, switch_on\n  goal {{ l : Lit {{ lit = @c }} }}\n}}\n"
+    );
     assert_eq!(optimal_cost(&lit_c), Some(2.0));
     // A goal on a derived fact: b powered (and so c), by one wire.
     let powered_c = format!("{GRID}\nproblem p : Grid {{\n  init start\n  rules wire, switch_on\n  goal {{ q : Powered {{ powered = @c }} }}\n}}\n");
     assert_eq!(optimal_cost(&powered_c), Some(1.0));
     // Already true: `b` is dark at the start.
-    let dark_b = format!("{GRID}\nproblem p : Grid {{\n  init start\n  rules wire\n  goal {{ d : Dark {{ dark = @b }} }}\n}}\n");
+    let dark_b =
+        format!("{GRID}\nproblem p : Grid {{\n  init start\n  rules wire\n  goal {{ d : Dark {{ dark = @b }} }}\n}}\n");
     assert_eq!(optimal_cost(&dark_b), Some(0.0));
 }
 
@@ -95,9 +98,11 @@ fn an_extending_schema_inherits_the_derivations() {
 
 #[test]
 fn a_rule_may_not_write_a_derived_fact() {
-    let text = format!("{GRID}\nrule bad : Grid {{\n  keep {{ n : Node }}\n  add {{ p : Powered {{ powered = n }} }}\n}}\n");
+    let text =
+        format!("{GRID}\nrule bad : Grid {{\n  keep {{ n : Node }}\n  add {{ p : Powered {{ powered = n }} }}\n}}\n");
     assert_eq!(codes(&text), vec!["E0255"]);
-    let text = format!("{GRID}\nrule bad : Grid {{\n  keep {{ n : Node }}\n  delete {{ d : Dark {{ dark = n }} }}\n}}\n");
+    let text =
+        format!("{GRID}\nrule bad : Grid {{\n  keep {{ n : Node }}\n  delete {{ d : Dark {{ dark = n }} }}\n}}\n");
     assert_eq!(codes(&text), vec!["E0255"]);
 }
 
@@ -114,7 +119,8 @@ fn negation_through_recursion_is_refused() {
 fn a_derivation_must_add_one_fact_of_its_relation() {
     let adds_lit = GRID.replace("add { d : Dark { dark = n } }", "add { d : Lit { lit = n } }");
     assert_eq!(codes(&adds_lit), vec!["E0253"]);
-    let deletes = GRID.replace("keep { n : Node }\n    forbid", "keep { n : Node }\n    delete { l : Lit { lit = n } }\n    forbid");
+    let deletes = GRID
+        .replace("keep { n : Node }\n    forbid", "keep { n : Node }\n    delete { l : Lit { lit = n } }\n    forbid");
     assert_eq!(codes(&deletes), vec!["E0253"]);
     let misspelt = GRID.replace("derived Dark {", "derived Drak {");
     let l = load_source("t.cat", &misspelt);

@@ -1,6 +1,5 @@
-//! Universal conditions of preconditions and derived predicates' rules that one negative
-//! condition cannot say
-//! become derived predicates of their own, as Fast Downward's translator does. A condition's
+//! Universal conditions of preconditions, goals and derived predicates' rules that one
+//! negative condition cannot say become derived predicates of their own, as Fast Downward's translator does. A condition's
 //! `(forall (?t) c)` is "no `?t` for which `c` fails"; where `c` failing needs a negative
 //! literal (a negative condition inside a negative condition), it is `(not (aux ?free))` with
 //! the new rule `(:derived (aux ?free) (exists (?t) (not c)))`, `?free` the variables of the
@@ -8,14 +7,23 @@
 //! predicate sits one stratum above what `c` negates, so the rules stay stratified when the
 //! domain's are.
 
-use catplan_pddl::{Condition, DerivedRule, Domain, Name, PredicateDecl, Span, Term, TypedName};
+use catplan_pddl::{Condition, DerivedRule, Domain, Name, PredicateDecl, Problem, Span, Term, TypedName};
 use std::collections::HashSet;
 
-/// The domain with the universal conditions of its actions' preconditions and derived rules
-/// lifted (unchanged where none needs it).
-pub(crate) fn lift_universals(d: &Domain) -> Domain {
+/// The domain and problem with the universal conditions of the actions' preconditions, the
+/// goal and the derived rules lifted (unchanged where none needs it).
+pub(crate) fn lift_universals(d: &Domain, p: &Problem) -> (Domain, Problem) {
     let mut out = d.clone();
+    let mut problem = p.clone();
     let mut taken: HashSet<String> = d.predicates.iter().map(|p| p.name.as_str().to_string()).collect();
+    if let Some(goal) = &p.goal {
+        let mut lift = Lift { taken: &mut taken, new: Vec::new(), base: "goal".into() };
+        problem.goal = Some(lift.condition(goal, true, &[]));
+        for r in lift.new {
+            out.predicates.push(r.head.clone());
+            out.derived.push(r);
+        }
+    }
     for a in &mut out.actions {
         let Some(pre) = &a.precondition else { continue };
         let mut lift = Lift { taken: &mut taken, new: Vec::new(), base: a.name.as_str().to_string() };
@@ -37,7 +45,7 @@ pub(crate) fn lift_universals(d: &Domain) -> Domain {
         }
         i += 1;
     }
-    out
+    (out, problem)
 }
 
 /// One rule's lifting: the names in use and the rules it adds.

@@ -58,12 +58,14 @@ struct Writer<'a> {
     compat: Compat,
     /// Whether the goal is being written (its facts are named `g`, `g_2`, ...).
     in_goal: bool,
+    /// Levels of indentation added to every line (1 inside the schema).
+    indent: usize,
     out: String,
 }
 
 /// Returns the `.cat` text of a translated task.
 pub(crate) fn write(t: &PddlTask) -> String {
-    let mut w = Writer { t, compat: Compat::new(&t.task), in_goal: false, out: String::new() };
+    let mut w = Writer { t, compat: Compat::new(&t.task), in_goal: false, indent: 0, out: String::new() };
     w.all();
     w.out
 }
@@ -83,7 +85,7 @@ impl Writer<'_> {
     }
 
     fn line(&mut self, indent: usize, text: &str) {
-        for _ in 0..indent {
+        for _ in 0..indent + self.indent {
             self.out.push_str("  ");
         }
         self.out.push_str(text);
@@ -140,6 +142,11 @@ impl Writer<'_> {
             let legs: Vec<&str> = u.homs.iter().map(|&h| schema.hom(h).name.as_str()).collect();
             self.line(1, &format!("unique {}({})", schema.ob_name(u.ob), legs.join(", ")));
         }
+        self.indent = 1;
+        for r in &self.t.axioms {
+            self.derivation(&sname, r);
+        }
+        self.indent = 0;
         self.line(0, "}");
         self.out.push('\n');
         // The initial instance.
@@ -428,13 +435,37 @@ impl Writer<'_> {
     }
 
     fn rule(&mut self, sname: &str, r: &RuleInfo) {
-        let task = &self.t.task;
-        let schema = self.t.problem.schema.clone();
         let p = &r.proto;
-        let action = &task.actions[p.action];
+        let action = &self.t.task.actions[p.action];
         let params: Vec<&str> = p.param_vars.iter().map(|&v| r.gens[v].as_str()).collect();
         self.line(0, &format!("# PDDL action `{}` ({})", action.name, params.join(", ")));
         self.line(0, &format!("rule {} : {sname} {{", r.name));
+        self.rule_body(r);
+        let cost = if p.cost.fract() == 0.0 { format!("{}", p.cost as i64) } else { format!("{}", p.cost) };
+        match action.cost_fn {
+            Some(_) => self.line(1, &format!("cost ?{COST_VAR}")),
+            None => self.line(1, &format!("cost {cost}")),
+        }
+        self.line(0, "}");
+    }
+
+    /// A derived predicate's rule as a `derived` declaration of the schema (the one fact it
+    /// adds is of the predicate's relation).
+    fn derivation(&mut self, _sname: &str, r: &RuleInfo) {
+        let p = &r.proto;
+        let action = &self.t.task.actions[p.action];
+        let params: Vec<&str> = p.param_vars.iter().map(|&v| r.gens[v].as_str()).collect();
+        let ob = p.add.first().and_then(|a| self.t.layout.pred_ob[a.pred]).expect("a derivation adds its fact");
+        self.line(0, &format!("# PDDL derived predicate `{}` ({})", action.name, params.join(", ")));
+        self.line(0, &format!("derived {} {{", self.t.problem.schema.ob_name(ob)));
+        self.rule_body(r);
+        self.line(0, "}");
+    }
+
+    /// A rule's clauses but its cost.
+    fn rule_body(&mut self, r: &RuleInfo) {
+        let schema = self.t.problem.schema.clone();
+        let p = &r.proto;
         let mut names = Names::new();
         for g in &r.gens {
             names.reserve(g);
@@ -469,12 +500,6 @@ impl Writer<'_> {
             self.forall(b, &vars, &mut names, unit.as_deref());
         }
         self.matching(r);
-        let cost = if p.cost.fract() == 0.0 { format!("{}", p.cost as i64) } else { format!("{}", p.cost) };
-        match action.cost_fn {
-            Some(_) => self.line(1, &format!("cost ?{COST_VAR}")),
-            None => self.line(1, &format!("cost {cost}")),
-        }
-        self.line(0, "}");
     }
 
     /// A `forall` block: its own variables and constants (with markers) and kept condition
@@ -603,7 +628,8 @@ impl Writer<'_> {
     /// Matches need not be injective, except where an inequality says so.
     fn matching(&mut self, r: &RuleInfo) {
         let schema = self.t.problem.schema.clone();
-        let rule = self.t.problem.rules.iter().find(|x| x.name == r.name).expect("a rule of the problem");
+        let axioms = self.t.problem.derived.derivations().iter().map(|d| d.rule());
+        let rule = self.t.problem.rules.iter().chain(axioms).find(|x| x.name == r.name).expect("a rule of the problem");
         let monic: Vec<catplan_core::ObId> = match &rule.monic {
             ObSet::Some(v) => v.clone(),
             ObSet::All => schema.obs().collect(),

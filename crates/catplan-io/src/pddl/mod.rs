@@ -60,6 +60,8 @@ pub struct PddlTask {
     task: NTask,
     layout: Layout,
     rules: Vec<RuleInfo>,
+    /// The derived predicates' rules (the problem's derivations, in order).
+    axioms: Vec<RuleInfo>,
     /// The lowered goal (`None`: it never holds).
     goal: Option<GoalProto>,
 }
@@ -96,8 +98,8 @@ impl Default for LoadOptions {
 /// As [`load`].
 pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> Result<PddlTask, PddlError> {
     let d = catplan_pddl::parse_domain(domain_src).map_err(|e| PddlError::syntax(PddlFile::Domain, e))?;
-    let d = axioms::lift_universals(&d);
     let p = catplan_pddl::parse_problem(problem_src).map_err(|e| PddlError::syntax(PddlFile::Problem, e))?;
+    let (d, p) = axioms::lift_universals(&d, &p);
     let task = normalize::normalize(&d, domain_src, &p, problem_src)?;
     let compat = lower::Compat::new(&task);
     let protos = variants::all_protos(&task, &compat, domain_src)?;
@@ -114,6 +116,7 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
         task,
         layout: t.layout,
         rules: t.rules,
+        axioms: t.axioms,
         goal,
     })
 }

@@ -101,6 +101,8 @@ pub(crate) struct Translated {
     pub(crate) problem: Problem,
     pub(crate) layout: Layout,
     pub(crate) rules: Vec<RuleInfo>,
+    /// The derivations of the derived predicates, as the rules they were built from.
+    pub(crate) axioms: Vec<RuleInfo>,
 }
 
 /// Marks the predicates of a pattern's atoms, the types of its free variables and the
@@ -305,6 +307,7 @@ pub(crate) fn translate(
     let mut rules = Vec::new();
     let mut infos = Vec::new();
     let mut derivations = Vec::new();
+    let mut axioms = Vec::new();
     for (proto, blocks) in protos.into_iter().zip(blocks) {
         let base = cat_ident(&task.actions[proto.action].name.to_lowercase());
         let name = rule_names.fresh(&base);
@@ -316,6 +319,7 @@ pub(crate) fn translate(
         let rule = build_rule(task, &layout, &schema, (&proto, &blocks), &name, &gens);
         if task.actions[proto.action].axiom {
             derivations.push(Derivation::from_rule(&rule)?);
+            axioms.push(RuleInfo { proto, name, gens, blocks });
             continue;
         }
         rules.push(rule);
@@ -342,7 +346,7 @@ pub(crate) fn translate(
         }
         problem = problem.with_generator_order(i, order).expect("generators are labelled");
     }
-    Ok(Translated { problem, layout, rules: infos })
+    Ok(Translated { problem, layout, rules: infos, axioms })
 }
 
 /// The most specific type that is an ancestor of every alternative (`object` at worst).
