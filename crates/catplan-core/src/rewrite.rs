@@ -597,13 +597,6 @@ impl Rule {
         Ok(())
     }
 
-    /// The rule without the negative conditions `keep` rejects (a relaxation drops those it
-    /// cannot read).
-    pub fn retain_nacs(mut self, keep: impl Fn(&Nac) -> bool) -> Rule {
-        self.nacs.retain(|n| keep(n));
-        self
-    }
-
     /// The rule without its `forall` blocks (the base alone).
     pub fn without_blocks(mut self) -> Rule {
         self.blocks.clear();

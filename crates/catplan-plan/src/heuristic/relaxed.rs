@@ -62,6 +62,7 @@ use thiserror::Error;
 
 pub(crate) use crate::rows::Rows;
 
+mod axioms;
 mod negation;
 mod relevance;
 mod split;
@@ -245,6 +246,10 @@ pub(crate) struct Relaxation {
     /// Per ground action of a rule: the rule, and the facts of the parts that key it.
     action_rule: Vec<u32>,
     action_facts: Rows,
+    /// Per object type: whether its facts are derived (recomputed in every state).
+    derived: Vec<bool>,
+    /// Per fact of a universe element: the element (to look derived facts up by their legs).
+    elem_of: Vec<Part>,
 }
 
 /// A ground action during a sweep: how many of its preconditions are not reached yet and the
@@ -603,13 +608,15 @@ impl Relaxation {
     pub(crate) fn build(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<Relaxation, RelaxError> {
         let pinned_away = pin_forbids(&problem.goal);
         let first_block = view::first_blocks(&problem.rules);
+        let derived: Vec<bool> = problem.schema.obs().map(|o| problem.derived.is_derived(o)).collect();
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
         let succ = &Successors::new(&problem.rules);
         let build = |negation: bool, cap| {
             // Split rules keep no whole matches, which negated facts read: only plain relaxations split.
             let split_from = (!negation).then_some(split::WORTH_SPLITTING);
-            let mut r = Self::build_with(problem, init, succ, negation, split_from, cap, &pinned_away, deadline)?;
+            let mut r =
+                Self::build_with(problem, init, succ, (negation, &derived), split_from, cap, &pinned_away, deadline)?;
             r.first_block = first_block.clone();
             Ok(r)
         };
@@ -633,7 +640,7 @@ impl Relaxation {
         problem: &Problem,
         init: &CSet,
         succ: &Successors<'_>,
-        negation: bool,
+        (negation, derived): (bool, &[bool]),
         split_from: Option<f64>,
         max_actions: usize,
         pinned_away: &[PinForbid],
@@ -688,6 +695,7 @@ impl Relaxation {
             n_facts += u.n_parts(o);
         }
         let init_facts: FactCols = gid.iter().map(|c| Arc::new(c.clone())).collect();
+        let n_init = n_facts as usize;
         let mut cost_of: Vec<f64> = Vec::new();
         let (mut pre, mut add) = (Rows::new(), Rows::new());
         // Per ground action: its rule and the facts of its match (for the negated facts).
@@ -700,7 +708,7 @@ impl Relaxation {
             };
         // Goal relevance: only matches that agree with one of a rule's relevant bindings are
         // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
-        let relevance = relevant_bindings(problem, &parts, &u);
+        let relevance = relevant_bindings(problem, &parts, &u, derived);
         let mut splits = match split_from {
             Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, from),
             None => Vec::new(),
@@ -814,6 +822,23 @@ impl Relaxation {
         }
         let grounded = Grounded { u: &u, gid: &gid, rule_of: &rule_of, match_facts: &match_facts };
         let negated = add_negations(&grounded, &parts, &offsets, &mut n_facts, &mut pre, &mut add);
+        if derived.contains(&true) {
+            let mut derived_fact = vec![false; n_facts as usize];
+            for o in s.obs().filter(|o| derived.get(o.idx()) == Some(&true)) {
+                gid[o.idx()].iter().for_each(|&f| derived_fact[f as usize] = true);
+            }
+            let deleted = axioms::deleted_facts(&rule_of, &match_facts, &parts, &offsets, n_facts as usize);
+            let fixed: Vec<bool> =
+                (0..n_facts as usize).map(|f| f < n_init && !deleted[f] && !derived_fact[f]).collect();
+            let out = axioms::Actions {
+                pre: &mut pre,
+                add: &mut add,
+                cost_of: &mut cost_of,
+                rule_of: &mut rule_of,
+                match_facts: &mut match_facts,
+            };
+            axioms::negate_derived(&derived_fact, &fixed, &negated, out);
+        }
         if n_facts as usize > MAX_FACTS {
             return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
         }
@@ -841,7 +866,10 @@ impl Relaxation {
         });
         // Initial facts of object types no rule deletes are in every reachable state: drop them
         // from preconditions so that no evaluation has to visit them.
-        let deletes = |o: ObId| problem.rules.iter().any(|r| r.lhs().parts(o).any(|x| !r.is_kept(o, x)));
+        let deletes = |o: ObId| {
+            derived.get(o.idx()) == Some(&true)
+                || problem.rules.iter().any(|r| r.lhs().parts(o).any(|x| !r.is_kept(o, x)))
+        };
         let mut always = vec![false; n_facts as usize + 1];
         for o in s.obs().filter(|&o| !deletes(o)) {
             for &f in init_facts[o.idx()].iter() {
@@ -880,6 +908,14 @@ impl Relaxation {
             marked: vec![false; n_all],
             in_plan: vec![false; n_actions],
             achiever: vec![u32::MAX; n_all],
+            elem_of: {
+                let mut e = vec![UNDEF; n_all];
+                for col in &gid {
+                    col.iter().enumerate().for_each(|(x, &f)| e[f as usize] = x as Part);
+                }
+                e
+            },
+            derived: derived.to_vec(),
             universe: u,
             universe_facts: gid,
             auxiliary: {
@@ -948,7 +984,27 @@ impl Relaxation {
             let at = |o: ObId, x: Part| parent[o.idx()][c.ext.at(o, x) as usize];
             self.record_creations(&mut out, self.first_block[rule] + c.block, &at, &c.rhs_images);
         }
+        self.record_derived(&mut out, child);
         out
+    }
+
+    /// Gives the derived facts of a state their facts, looked up by their legs (a step
+    /// derives them all again).
+    fn record_derived(&self, out: &mut FactCols, child: &CSet) {
+        let s = child.schema();
+        for o in s.obs().filter(|o| self.derived.get(o.idx()) == Some(&true)) {
+            let legs = s.homs_out(o);
+            let fact = |x: Part| {
+                let targets = legs.iter().map(|&h| {
+                    let c = s.hom(h).codom;
+                    let f = *out[c.idx()].get(child.subpart(x, h) as usize)?;
+                    self.elem_of.get(f as usize).copied().filter(|&e| e != UNDEF)
+                });
+                targets.collect::<Option<Vec<Part>>>().map_or(UNKNOWN_FACT, |t| self.fact_on(o, legs, &t))
+            };
+            let col: Vec<u32> = child.parts(o).map(fact).collect();
+            out[o.idx()] = Arc::new(col);
+        }
     }
 
     /// Gives the parts that relaxed rule `rule` creates at a match (`fact` the fact of each

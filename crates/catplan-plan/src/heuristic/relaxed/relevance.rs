@@ -121,7 +121,11 @@ fn regress(rule: &Rule, t: &Template, p: Part) -> Vec<(ObId, Part, Part)> {
 /// Negative conditions that the relaxation keeps ([`super::negation`]) make absences
 /// relevant too: each binding also gives the templates of the facts its NACs forbid, marked
 /// `absent`, and an absence regresses through each part of its type a rule deletes (the
-/// deleted part's legs are `L` parts, which must match the template's targets).
+/// deleted part's legs are `L` parts, which must match the template's targets). The absence
+/// of a derived fact (`derived[ob]`) is achieved by its derivations failing ([`super::axioms`]):
+/// it regresses through the parts of its type a derivation adds, as a presence does, and makes
+/// the derivation's top parts relevant both present and absent, and its NACs' facts both
+/// absent and present.
 ///
 /// Why this keeps the heuristics right. The sweep gives the goal fact the cost of its
 /// cheapest relaxed derivation, and a derivation uses only actions that add, directly or
@@ -139,7 +143,12 @@ fn regress(rule: &Rule, t: &Template, p: Part) -> Vec<(ObId, Part, Part)> {
 /// universe and ignored, which is sound for the same reason. Templates are an
 /// over-approximation (attributes and non-kept targets are not tracked), which only costs
 /// speed; past [`MAX_TEMPLATES`] every rule counts as relevant.
-pub(super) fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet) -> Vec<Vec<Binding>> {
+pub(super) fn relevant_bindings(
+    problem: &Problem,
+    parts: &[RuleParts],
+    u: &CSet,
+    derived: &[bool],
+) -> Vec<Vec<Binding>> {
     let s = &problem.schema;
     let all = || problem.rules.iter().map(|_| vec![Vec::new()]).collect();
     // Goal templates from the pins.
@@ -170,14 +179,17 @@ pub(super) fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet
         }
         let t = templates[i].clone();
         i += 1;
+        let derived_absence = t.absent && derived.get(t.ob.idx()) == Some(&true);
         for (ri, rule) in problem.rules.iter().enumerate() {
-            let through: Vec<Part> = if t.absent {
+            let through: Vec<Part> = if t.absent && !derived_absence {
                 parts[ri].deleted.iter().filter(|d| d.0 == t.ob).map(|d| d.1).collect()
             } else {
                 parts[ri].added.iter().filter(|a| a.0 == t.ob).map(|a| a.1).collect()
             };
             for p in through {
-                let Some(det) = propagate(rule.lhs(), u, &regress(rule, &t, p)) else { continue };
+                let as_presence = Template { absent: false, ..t.clone() };
+                let seeds = regress(rule, if derived_absence { &as_presence } else { &t }, p);
+                let Some(det) = propagate(rule.lhs(), u, &seeds) else { continue };
                 let b: Binding = s
                     .obs()
                     .flat_map(|ob| rule.lhs().parts(ob).map(move |x| (ob, x)))
@@ -189,10 +201,18 @@ pub(super) fn relevant_bindings(problem: &Problem, parts: &[RuleParts], u: &CSet
                 }
                 bindings[ri].push(b);
                 for &(to, tp) in &parts[ri].tops {
-                    add_template(&mut templates, template_of(rule.lhs(), &det, to, tp));
+                    let present = template_of(rule.lhs(), &det, to, tp);
+                    if derived_absence {
+                        add_template(&mut templates, Template { absent: true, ..present.clone() });
+                    }
+                    add_template(&mut templates, present);
                 }
                 for fb in &parts[ri].forbidden {
-                    add_template(&mut templates, absence_template(&det, fb));
+                    let absent = absence_template(&det, fb);
+                    if derived_absence {
+                        add_template(&mut templates, Template { absent: false, ..absent.clone() });
+                    }
+                    add_template(&mut templates, absent);
                 }
             }
         }

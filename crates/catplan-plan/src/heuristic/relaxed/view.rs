@@ -85,24 +85,15 @@ fn conditional_effects(rules: &[Rule]) -> Option<Vec<Rule>> {
 
 /// Where the problem has derived relations: its rules (and blocks) followed by each
 /// derivation as a rule of cost 0 that adds its fact, Fast Downward's relaxation of axioms.
-/// A derived fact goes away by being derived no more, which no relaxed action does, so
-/// negative conditions on derived facts are dropped (every relaxed plan stays one); those on
-/// other facts are relaxed as any rule's. The view itself derives nothing.
+/// A negative condition on a derived fact is relaxed by `axioms.rs` (negated axioms) where
+/// negated facts are built, and left out otherwise. The view itself derives nothing.
 fn with_axioms(problem: &Problem, flat: Option<Vec<Rule>>) -> Option<Vec<Rule>> {
-    let derived = &problem.derived;
-    if derived.is_empty() {
+    if problem.derived.is_empty() {
         return flat;
     }
-    let rules = flat.unwrap_or_else(|| problem.rules.clone());
-    let axioms = derived.derivations().iter().map(|d| d.rule().clone());
-    let reads_derived = |r: &Rule, n: &catplan_core::Nac| {
-        problem.schema.obs().any(|o| derived.is_derived(o) && n.n.n_parts(o) > r.lhs().n_parts(o))
-    };
-    let relaxed = rules.into_iter().chain(axioms).map(|r| {
-        let lhs = r.clone();
-        r.retain_nacs(|n| !reads_derived(&lhs, n))
-    });
-    Some(relaxed.collect())
+    let mut rules = flat.unwrap_or_else(|| problem.rules.clone());
+    rules.extend(problem.derived.derivations().iter().map(|d| d.rule().clone()));
+    Some(rules)
 }
 
 /// Per rule, the index in the view of its first block's rule ([`conditional_effects`]).
