@@ -184,3 +184,13 @@ fn the_cat_file_of_a_derived_task_plans_the_same_optimal_cost() {
         assert_eq!(r.cost, optimal, "{name}:\n{text}");
     }
 }
+
+#[test]
+fn the_relaxation_counts_what_makes_a_derived_fact_go_away() {
+    // `a` is dark only once the wire s→a is cut: hmax sees the cut through the negated
+    // derivations of `powered a` (ignoring the condition would estimate 1).
+    let task = load(LIGHTS, &lights("dark", "(shaded a)")).unwrap();
+    let r = run(&task, Algorithm::Astar, HeuristicKind::HMax, 60);
+    assert_eq!(r.cost, Some(2.0));
+    assert_eq!(r.stats.initial_h, Some(2.0), "{:?}", r.stats);
+}

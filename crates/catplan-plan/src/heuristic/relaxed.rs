@@ -624,7 +624,10 @@ impl Relaxation {
         if !problem.rules.iter().any(|r| !forbidden_facts(r).is_empty()) {
             return Ok(plain);
         }
-        let cap = (NEGATION_GROWTH * plain.n_pre.len()).min(MAX_ACTIONS);
+        // Without its negative conditions a derived fact's relevance stops short (its absence
+        // reaches nothing), so the plain universe says nothing of the size with them.
+        let cap =
+            if derived.contains(&true) { MAX_ACTIONS } else { (NEGATION_GROWTH * plain.n_pre.len()).min(MAX_ACTIONS) };
         match build(true, cap) {
             Ok(with) if with.has_negation() => Ok(with),
             Err(RelaxError::TooLarge { .. }) | Ok(_) => Ok(plain),
@@ -821,7 +824,7 @@ impl Relaxation {
             }
         }
         let grounded = Grounded { u: &u, gid: &gid, rule_of: &rule_of, match_facts: &match_facts };
-        let negated = add_negations(&grounded, &parts, &offsets, &mut n_facts, &mut pre, &mut add);
+        let mut negated = add_negations(&grounded, &parts, &offsets, &mut n_facts, &mut pre, &mut add);
         if derived.contains(&true) {
             let mut derived_fact = vec![false; n_facts as usize];
             for o in s.obs().filter(|o| derived.get(o.idx()) == Some(&true)) {
@@ -837,7 +840,8 @@ impl Relaxation {
                 rule_of: &mut rule_of,
                 match_facts: &mut match_facts,
             };
-            axioms::negate_derived(&derived_fact, &fixed, &negated, out);
+            let made = axioms::negate_derived(&derived_fact, &fixed, &negated, &mut n_facts, out);
+            negated.extend(made);
         }
         if n_facts as usize > MAX_FACTS {
             return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });

@@ -48,25 +48,76 @@ pub(super) fn deleted_facts(
     out
 }
 
-/// Gives each negated derived fact of `negated` its achievers (see the module).
-/// `derived[f]` says whether fact `f` is derived, `fixed[f]` whether it holds in every state.
-pub(super) fn negate_derived(derived: &[bool], fixed: &[bool], negated: &[(u32, u32)], out: Actions<'_>) {
-    let is = |v: &[bool], f: u32| v.get(f as usize).copied().unwrap_or(false);
-    if !negated.iter().any(|&(f, _)| is(derived, f)) {
-        return;
+/// The negated facts, by fact and by negation, with the derived ones still to give achievers.
+struct Negations {
+    neg_of: FxHashMap<u32, u32>,
+    pos_of: FxHashMap<u32, u32>,
+    /// Negated derived facts made here (a derivation's derived condition that no negative
+    /// condition forbids): they hold where their fact does not, as all negated facts.
+    new: Vec<(u32, u32)>,
+    todo: Vec<(u32, u32)>,
+}
+
+impl Negations {
+    /// The negated fact of `f`, made if `f` is derived and has none; `None` for another fact
+    /// without one.
+    fn of(&mut self, f: u32, derived: bool, n_facts: &mut u32) -> Option<u32> {
+        if let Some(&n) = self.neg_of.get(&f) {
+            return Some(n);
+        }
+        if !derived {
+            return None;
+        }
+        let n = *n_facts;
+        *n_facts += 1;
+        self.neg_of.insert(f, n);
+        self.pos_of.insert(n, f);
+        self.new.push((f, n));
+        self.todo.push((f, n));
+        Some(n)
     }
-    let neg_of: FxHashMap<u32, u32> = negated.iter().copied().collect();
-    let pos_of: FxHashMap<u32, u32> = negated.iter().map(|&(f, n)| (n, f)).collect();
+}
+
+/// Gives each negated derived fact of `negated` its achievers (see the module), making the
+/// negated facts of derived conditions they need; returns those new pairs `(f, ¬f)`.
+/// `derived[f]` says whether fact `f` is derived, `fixed[f]` whether it holds in every state.
+pub(super) fn negate_derived(
+    derived: &[bool],
+    fixed: &[bool],
+    negated: &[(u32, u32)],
+    n_facts: &mut u32,
+    out: Actions<'_>,
+) -> Vec<(u32, u32)> {
+    let is = |v: &[bool], f: u32| v.get(f as usize).copied().unwrap_or(false);
+    let todo: Vec<(u32, u32)> = negated.iter().copied().filter(|&(f, _)| is(derived, f)).collect();
+    if todo.is_empty() {
+        return Vec::new();
+    }
     let mut by_head: FxHashMap<u32, Vec<usize>> = FxHashMap::default();
     for a in 0..out.pre.len() {
-        for &f in out.add.row(a).iter().filter(|&&f| is(derived, f) && neg_of.contains_key(&f)) {
+        for &f in out.add.row(a).iter().filter(|&&f| is(derived, f)) {
             by_head.entry(f).or_default().push(a);
         }
     }
-    for &(f, nf) in negated.iter().filter(|&&(f, _)| is(derived, f)) {
+    let mut negs = Negations {
+        neg_of: negated.iter().copied().collect(),
+        pos_of: negated.iter().map(|&(f, n)| (n, f)).collect(),
+        new: Vec::new(),
+        todo,
+    };
+    while let Some((f, nf)) = negs.todo.pop() {
         let Some(instances) = by_head.get(&f) else { continue };
         let template = instances[0];
-        let conjuncts = normal_form(instances, out.pre, fixed, &neg_of, &pos_of).unwrap_or_else(|| vec![Vec::new()]);
+        let mut literal = |p: u32| -> Option<Option<u32>> {
+            if let Some(&h) = negs.pos_of.get(&p) {
+                return Some(Some(h));
+            }
+            if is(fixed, p) {
+                return Some(None);
+            }
+            negs.of(p, is(derived, p), n_facts).map(Some)
+        };
+        let conjuncts = normal_form(instances, out.pre, &mut literal).unwrap_or_else(|| vec![Vec::new()]);
         for c in conjuncts {
             out.pre.push(c);
             out.add.push([nf]);
@@ -76,26 +127,22 @@ pub(super) fn negate_derived(derived: &[bool], fixed: &[bool], negated: &[(u32, 
             out.match_facts.push(row);
         }
     }
+    negs.new
 }
 
-/// The disjunctive normal form of "every derivation in `instances` has a failing condition";
+/// The disjunctive normal form of "every derivation in `instances` has a failing condition",
+/// `literal(p)` giving the failing literal of precondition `p` (`Some(None)`: it cannot fail);
 /// `None` where a condition cannot be said or the form is too large.
 fn normal_form(
     instances: &[usize],
     pre: &Rows,
-    fixed: &[bool],
-    neg_of: &FxHashMap<u32, u32>,
-    pos_of: &FxHashMap<u32, u32>,
+    literal: &mut dyn FnMut(u32) -> Option<Option<u32>>,
 ) -> Option<Vec<Vec<u32>>> {
     let mut out: Vec<Vec<u32>> = vec![Vec::new()];
     for &a in instances {
         let mut clause = Vec::new();
         for &p in pre.row(a) {
-            if let Some(&h) = pos_of.get(&p) {
-                clause.push(h);
-            } else if !fixed.get(p as usize).copied().unwrap_or(false) {
-                clause.push(*neg_of.get(&p)?);
-            }
+            clause.extend(literal(p)?);
         }
         clause.sort_unstable();
         clause.dedup();
