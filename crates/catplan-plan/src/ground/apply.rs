@@ -89,6 +89,9 @@ impl GroundTask {
             self.conditional.fire(state, a, &|sets| self.forbids(state, sets), &mut del, &mut add);
             super::conditional::write(out, &del, &add);
         }
+        if !self.axioms.is_empty() {
+            self.axioms.close(out, &self.forbidden);
+        }
         match self.values.actions.get(a).and_then(Option::as_ref) {
             Some(ops) => self.values.write(state, pool, ops, out),
             None => true,

@@ -42,6 +42,7 @@
 //! are those of the general search.
 
 mod apply;
+mod axioms;
 mod conditional;
 mod form;
 mod frame;
@@ -141,15 +142,14 @@ pub(crate) struct GroundTask {
     pub(crate) values: ValueLayer,
     /// The actions' conditional effects (their rules' `forall` blocks).
     pub(crate) conditional: Conditional,
+    /// The problem's derivations, ground: evaluated after every action.
+    pub(crate) axioms: axioms::Axioms,
 }
 
 impl GroundTask {
     /// The ground form of `problem` from its initial state `init` labelled as states are
     /// identified, or why it has none (also when `deadline` passes while it is built).
     pub(crate) fn new(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<GroundTask, &'static str> {
-        if !problem.derived.is_empty() {
-            return Err("derived relations are recomputed on C-sets");
-        }
         let changing = changing_attrs(problem);
         let frame = frame_problem(problem, init, &changing)?;
         let (fp, finit) = (&*frame.problem, &*frame.init);
@@ -163,10 +163,19 @@ impl GroundTask {
         if !growth.block_of.is_empty() && changing.contains(&true) {
             return Err("a rule with forall blocks where rules change attribute values");
         }
-        let succ = Successors::new(&growth.rules);
-        let compiled: Vec<CompiledRule<'_>> = growth.rules.iter().map(Rule::compile).collect();
+        let derivations = problem.derived.derivations().iter().map(|d| d.rule().clone());
+        if !problem.derived.is_empty() && (changing.contains(&true) || !growth.block_of.is_empty()) {
+            return Err("derived relations beside changing values or forall blocks");
+        }
+        // Reachability runs the derivations too (as rules that add their facts).
+        let all_rules: Vec<Rule> = growth.rules.iter().cloned().chain(derivations).collect();
+        let first_axiom = growth.rules.len() as u32;
+        let succ = Successors::new(&all_rules);
+        let compiled: Vec<CompiledRule<'_>> = all_rules.iter().map(Rule::compile).collect();
         let mut clock = Clock::new(deadline);
-        let mut raw = reach(&mut uni, &succ, &compiled, &creations(&growth.rules, &legs), &mut clock)?;
+        let raw = reach(&mut uni, &succ, &compiled, &creations(&all_rules, &legs), &mut clock)?;
+        let (axiom_raw, mut raw): (Vec<RawAction>, Vec<RawAction>) =
+            raw.into_iter().partition(|a| a.rule >= first_axiom);
         let n_rules = fp.rules.len() as u32;
         let effects = conditional::effects(&growth, &succ, &uni, &raw[..]);
         raw.retain(|a| a.rule < n_rules);
@@ -181,6 +190,12 @@ impl GroundTask {
             .flat_map(|a| &a.del)
             .chain(effects.iter().flat_map(|e| &e.del))
             .for_each(|&f| fluent[f as usize] = 0);
+        // Derived facts come and go with what they are derived from.
+        for (f, &(o, _)) in uni.parts.iter().enumerate() {
+            if problem.derived.is_derived(o) {
+                fluent[f] = 0;
+            }
+        }
         let mut n_fluents = 0u32;
         for (f, slot) in fluent.iter_mut().enumerate() {
             if f >= n_init || *slot == 0 {
@@ -214,6 +229,7 @@ impl GroundTask {
             static_parts: parts_where(false),
             values,
             conditional: Conditional::default(),
+            axioms: axioms::Axioms::default(),
         };
         for &f in fluent.iter().take(n_init).filter(|&&f| f != u32::MAX) {
             set_bit(&mut task.init, f);
@@ -231,6 +247,7 @@ impl GroundTask {
             let action_of = (0..task.n_actions()).map(|a| ((task.rule_of[a], task.images[a].clone()), a)).collect();
             task.conditional = Conditional::new(effects, task.n_actions(), &action_of, &fluents, &mut task.forbidden);
         }
+        task.ground_axioms(&grounding, (&succ, &compiled), axiom_raw, first_axiom, problem);
         task.ground_goal(&grounding, problem);
         task.ground_avoid(&grounding, problem);
         task.index_pivots();
@@ -254,13 +271,7 @@ impl GroundTask {
             let (rule, images, u) = (a.rule as usize, &a.images, &g.uni.u);
             let at = |o, p| succ.image(rule, images, o, p);
             let var = |t, i| succ.var(rule, images, u, t, i);
-            let mut sets = Vec::new();
-            for (index, nac) in g.problem.rules[rule].nacs().iter().enumerate() {
-                let _ = compiled[rule].for_each_nac_extension(u, &at, &var, index, &mut |e| {
-                    sets.push((g.fluents)(&facts_of(g.uni, &nac.n, &|o, p| e.get(o, p))));
-                    ControlFlow::Continue(())
-                });
-            }
+            let sets = nac_sets(g, succ, compiled, rule, images);
             // A cost that fails or is negative makes the match not applicable.
             let Ok(cost) = g.problem.rules[rule].cost_at(&var) else { continue };
             if sets.iter().any(Vec::is_empty) {
@@ -288,6 +299,40 @@ impl GroundTask {
             }
         }
         Ok(())
+    }
+
+    /// The ground axioms (see [`axioms`]): each match of a derivation in the universe, with
+    /// its negative conditions as fact sets; the initial state's derived fluents derived again.
+    fn ground_axioms(
+        &mut self,
+        g: &Grounding<'_>,
+        (succ, compiled): (&Successors<'_>, &[CompiledRule<'_>]),
+        raw: Vec<RawAction>,
+        first_axiom: u32,
+        problem: &Problem,
+    ) {
+        let mut stratum_of = vec![0usize; problem.derived.derivations().len()];
+        for (k, st) in problem.derived.strata().iter().enumerate() {
+            st.iter().for_each(|&d| stratum_of[d] = k);
+        }
+        let mut ax = axioms::Axioms { strata: vec![Vec::new(); problem.derived.strata().len()], ..Default::default() };
+        for a in raw {
+            let sets = nac_sets(g, succ, compiled, a.rule as usize, &a.images);
+            let head = (g.fluents)(&a.add);
+            let (Some(&h), false) = (head.first(), sets.iter().any(Vec::is_empty)) else { continue };
+            let first = self.forbidden.len() as u32;
+            sets.iter().for_each(|set| self.forbidden.push(set.iter().copied()));
+            ax.nacs.push(first..self.forbidden.len() as u32);
+            ax.pre.push((g.fluents)(&a.pre));
+            ax.strata[stratum_of[(a.rule - first_axiom) as usize]].push(ax.head.len() as u32);
+            ax.head.push(h);
+        }
+        ax.derived = (0..g.uni.n_facts as u32)
+            .filter(|&f| problem.derived.is_derived(g.uni.parts[f as usize].0))
+            .flat_map(|f| (g.fluents)(&[f]))
+            .collect();
+        ax.close(&mut self.init, &self.forbidden);
+        self.axioms = ax;
     }
 
     /// The goal's instances: each match of the goal pattern in the universe, as the fluents it
@@ -364,4 +409,26 @@ impl GroundTask {
     pub(crate) fn n_actions(&self) -> usize {
         self.rule_of.len()
     }
+}
+
+/// The fact sets the NACs of rule `rule` forbid at its match `images` in the universe (one per
+/// extension; an empty set: the match is always forbidden).
+fn nac_sets(
+    g: &Grounding<'_>,
+    succ: &Successors<'_>,
+    compiled: &[CompiledRule<'_>],
+    rule: usize,
+    images: &[Part],
+) -> Vec<Vec<u32>> {
+    let u = &g.uni.u;
+    let at = |o, p| succ.image(rule, images, o, p);
+    let var = |t, i| succ.var(rule, images, u, t, i);
+    let mut sets = Vec::new();
+    for (index, nac) in compiled[rule].rule.nacs().iter().enumerate() {
+        let _ = compiled[rule].for_each_nac_extension(u, &at, &var, index, &mut |e| {
+            sets.push((g.fluents)(&facts_of(g.uni, &nac.n, &|o, p| e.get(o, p))));
+            ControlFlow::Continue(())
+        });
+    }
+    sets
 }
