@@ -63,7 +63,12 @@ fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
 }
 
 fn run(task: &PddlTask, a: Algorithm, h: HeuristicKind, secs: u64) -> catplan_plan::SearchResult {
-    let mut c = SearchConfig::new(a, h);
+    run_on(task, a, h, true, secs)
+}
+
+/// The search on the ground form (`ground`) or on C-sets.
+fn run_on(task: &PddlTask, a: Algorithm, h: HeuristicKind, ground: bool, secs: u64) -> catplan_plan::SearchResult {
+    let mut c = SearchConfig { ground, ..SearchConfig::new(a, h) };
     c.limits.max_time = Some(std::time::Duration::from_secs(secs));
     plan(&task.problem, &c).expect("the search runs")
 }
@@ -90,9 +95,10 @@ fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
             (Algorithm::Bfs, HeuristicKind::Blind),
             (Algorithm::Astar, HeuristicKind::Blind),
         ];
-        for (a, h) in configs {
-            let what = format!("{name} {a:?}/{h:?}");
-            let r = run(&task, a, h, 60);
+        assert_eq!(catplan_plan::ground::obstacle(&task.problem), None, "{name}: derived relations ground");
+        for ((a, h), ground) in configs.into_iter().flat_map(|c| [(c, true), (c, false)]) {
+            let what = format!("{name} {a:?}/{h:?} ground={ground}");
+            let r = run_on(&task, a, h, ground, 60);
             assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
             if optimal.is_some() {
                 check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);

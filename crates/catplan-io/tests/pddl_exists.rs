@@ -263,8 +263,6 @@ fn what_stays_unsupported_is_refused_at_its_place() {
     };
     let p = "(define (problem q) (:domain d) (:objects a) (:init) (:goal (and)))";
     for (pre, what) in [
-        ("(forall (?y) (p ?y))", "universal conditions (`forall`"),
-        ("(not (exists (?y) (and (p ?y) (not (q ?y)))))", "nested negations"),
         ("(not (exists (?y) (and (p ?y) (= ?y ?x))))", "equalities inside a negated `and` or `exists`"),
         (
             "(not (and (p ?x) (not (= ?x ?x))))",
@@ -278,16 +276,45 @@ fn what_stays_unsupported_is_refused_at_its_place() {
     }
     let goal = |g: &str| format!("(define (problem q) (:domain d) (:objects a b)\n  (:init) (:goal {g}))");
     for (g, what) in [
-        ("(forall (?y) (p ?y))", "universal conditions (`forall`"),
         ("(or (p a) (q a))", "disjunctive goals"),
         ("(exists (?y - (either t u)) (p ?y))", "`either` types of goal variables"),
-        ("(not (exists (?y) (and (p ?y) (not (q ?y)))))", "nested negations"),
     ] {
         let dom = "(define (domain d) (:requirements :adl :typing) (:types t u) (:predicates (p ?x) (q ?x)))";
         let text = goal(g);
         let e = load(dom, &text).expect_err(g);
         assert_eq!((e.kind, e.file, e.line), (PddlErrorKind::Unsupported, PddlFile::Problem, 2), "{g}: {e}");
         assert!(e.message.starts_with(what), "{g}: {e}");
+    }
+}
+
+#[test]
+fn universal_conditions_that_nest_negations_become_derived_predicates() {
+    // What a single negative condition cannot say becomes an auxiliary derived predicate, as
+    // Fast Downward's translator makes one: in preconditions and in goals.
+    let dom = |pre: &str| {
+        format!(
+            "(define (domain d) (:requirements :adl)\n  (:predicates (p ?x) (q ?x))\n  (:action a :parameters (?x) :precondition {pre} :effect (q ?x)))"
+        )
+    };
+    // Every p-object is q: true with `(q a)`, so `b` can be made q; false without it.
+    for (pre, init, cost) in [
+        ("(forall (?y) (p ?y))", "(p a) (p b)", Some(1.0)),
+        ("(forall (?y) (p ?y))", "(p a)", None),
+        ("(not (exists (?y) (and (p ?y) (not (q ?y)))))", "(p a) (q a)", Some(1.0)),
+        ("(not (exists (?y) (and (p ?y) (not (q ?y)))))", "(p a)", None),
+    ] {
+        let p = format!("(define (problem q) (:domain d) (:objects a b) (:init {init}) (:goal (q b)))");
+        let task = load(&dom(pre), &p).unwrap_or_else(|e| panic!("{pre}: {e}"));
+        assert!(!task.problem.derived.is_empty(), "{pre}");
+        let r = catplan_plan::plan(&task.problem, &SearchConfig::new(Algorithm::Bfs, HeuristicKind::Blind)).unwrap();
+        assert_eq!(r.cost, cost, "{pre} from {init}");
+    }
+    for g in ["(forall (?y) (q ?y))", "(not (exists (?y) (and (p ?y) (not (q ?y)))))"] {
+        let p = format!("(define (problem q) (:domain d) (:objects a b) (:init (p a) (p b)) (:goal {g}))");
+        let task = load(&dom("(p ?x)"), &p).unwrap_or_else(|e| panic!("{g}: {e}"));
+        assert!(!task.problem.derived.is_empty(), "{g}");
+        let r = catplan_plan::plan(&task.problem, &SearchConfig::new(Algorithm::Bfs, HeuristicKind::Blind)).unwrap();
+        assert_eq!(r.cost, Some(2.0), "{g}");
     }
 }
 
