@@ -212,19 +212,17 @@ fn err(d: &str, p: &str) -> catplan_io::pddl::PddlError {
 
 const P0: &str = "(define (problem q) (:domain d) (:objects a) (:init) (:goal (and)))";
 
+// Derived predicates, and universal conditions that nest negations (auxiliary derived
+// predicates), import: see `pddl_derived.rs` and `pddl_exists.rs`.
 #[test]
 fn unsupported_constructs_are_refused_at_their_place() {
     let cases = [
         ("(:action a :parameters (?x) :effect (when (p ?x) (when (q ?x) (q ?x))))", "nested conditional effects (`when` inside `when`)", (3, 52)),
         ("(:action a :parameters (?x) :effect (when (or (p ?x) (q ?x)) (q ?x)))", "conditions of conditional effects other than conjunctions of literals", (3, 45)),
         ("(:action a :parameters (?x) :effect (when (q ?x) (forall (?y) (q ?y))))", "universally quantified effects (`forall`)", (3, 52)),
-        ("(:action a :parameters (?x) :precondition (forall (?y) (p ?y)) :effect (q ?x))", "universal conditions (`forall`, or a negated `exists`) in the precondition of `a` whose body, negated, needs a negative literal (a negative condition inside a negative condition)", (3, 45)),
-        ("(:action a :parameters (?x) :precondition (not (exists (?y) (and (p ?y) (not (q ?y))))) :effect (q ?x))", "nested negations (`not` inside a negated `and` or `exists`, other than `(not (= ...))`)", (3, 75)),
-        ("(:action a :parameters (?x) :precondition (not (exists (?y) (forall (?z) (p ?z)))) :effect (q ?x))", "universal conditions (`forall`, or a negated `exists`) in the precondition of `a` whose body, negated, needs a negative literal (a negative condition inside a negative condition)", (3, 63)),
         ("(:action a :parameters (?x) :precondition (not (and (p ?x) (= ?x ?x))) :effect (q ?x))", "equalities inside a negated `and` or `exists`", (3, 62)),
         ("(:action a :parameters (?x) :effect (increase (fuel) 1))", "numeric effects (numeric fluents)", (3, 39)),
         ("(:action a :parameters (?x) :precondition (> (fuel) 1) :effect (q ?x))", "numeric conditions (numeric fluents)", (3, 45)),
-        ("(:derived (p ?x) (q ?x))", "derived predicates (`:derived`)", (3, 3)),
         ("(:durative-action a :parameters (?x) :duration (= ?duration 1) :condition (at start (p ?x)) :effect (at end (q ?x)))", "durative actions (`:durative-action`)", (3, 3)),
     ];
     for (action, what, (line, col)) in cases {
