@@ -161,17 +161,17 @@ fn ipc_dir() -> PathBuf {
 
 #[test]
 fn philosophers_import_and_their_plans_are_val_valid() {
+    // p01 only: the larger problems want a release build (coverage measured at 30 s each).
     let val = validate_tool();
     let dir = ipc_dir().join("philosophers");
-    let dp = dir.join("domain.pddl");
-    let d = std::fs::read_to_string(&dp).unwrap();
-    for name in ["p01-phil2"] {
-        let pp = dir.join(format!("{name}.pddl"));
-        let p = std::fs::read_to_string(&pp).unwrap();
-        let task = load(&d, &p).unwrap_or_else(|e| panic!("{name}: {}", e.render("domain.pddl", &d)));
-        let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, 60);
-        assert!(r.solved(), "{name}: {:?}", r.status);
-        check_plan(&task, &r, (&dp, &pp), val.as_deref(), name);
+    let (dp, pp) = (dir.join("domain.pddl"), dir.join("p01-phil2.pddl"));
+    let (d, p) = (std::fs::read_to_string(&dp).unwrap(), std::fs::read_to_string(&pp).unwrap());
+    let task = load(&d, &p).unwrap_or_else(|e| panic!("{}", e.render("domain.pddl", &d)));
+    assert_eq!(catplan_plan::ground::obstacle(&task.problem), None);
+    for ground in [true, false] {
+        let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, ground, 60);
+        assert!(r.solved(), "ground={ground}: {:?}", r.status);
+        check_plan(&task, &r, (&dp, &pp), val.as_deref(), &format!("p01 ground={ground}"));
     }
 }
 
