@@ -55,8 +55,6 @@ pub struct RigidSeed {
     /// Per object type, its parts' colours (empty for the types not in the seed).
     col: Colours,
     rigid: Vec<bool>,
-    /// Per rigid type, its parts by colour: where an isomorphism may send each.
-    classes: Vec<FxHashMap<u64, Vec<Part>>>,
     /// Every automorphism of the rigid part but the identity, where there are at most
     /// [`MAX_SYMMETRIES`] (a grid mirrored along its diagonal has one); `None` where more.
     symmetries: Option<Vec<PartMap>>,
@@ -81,7 +79,7 @@ impl RigidSeed {
         let col = refine(x, labels, Some(rigid));
         let classes: Vec<_> = col.iter().map(|c| by_colour(c.iter().copied())).collect();
         let symmetries = rigid_symmetries(x, labels, rigid, &col, &classes);
-        Some(RigidSeed { col, rigid: rigid.to_vec(), classes, symmetries })
+        Some(RigidSeed { col, rigid: rigid.to_vec(), symmetries })
     }
 
     /// Every automorphism of the rigid part but the identity (`None` where there are more
@@ -393,30 +391,6 @@ pub fn isomorphisms(a: &CSet, b: &CSet, labels: bool, limit: usize) -> Vec<Morph
     let cands = |o: ObId, p: Part| classes[o.idx()].get(&ca[o.idx()][p as usize]).map(|v| v.as_slice());
     search_isomorphisms(a, b, labels, limit, &cands, &mut out);
     out
-}
-
-/// An isomorphism `a -> b` of two states reached from the seed's world, searching among parts
-/// of equal colour: the seed's for its rigid types, `ca` and `cb` ([`moving_colours`] of `a`
-/// and `b`) for the others.
-pub fn isomorphism_around_seed(
-    a: &CSet,
-    b: &CSet,
-    labels: bool,
-    seed: &RigidSeed,
-    ca: &Colours,
-    cb: &Colours,
-) -> Option<Morphism> {
-    if !same_sizes(a, b) || !same_colour_counts(ca, cb) {
-        return None;
-    }
-    let moving: Vec<_> = cb.iter().map(|c| by_colour(c.iter().copied())).collect();
-    let cands = |o: ObId, p: Part| {
-        let (classes, col) = if seed.rigid[o.idx()] { (&seed.classes, &seed.col) } else { (&moving, ca) };
-        classes[o.idx()].get(&col[o.idx()][p as usize]).map(|v| v.as_slice())
-    };
-    let mut out = Vec::new();
-    search_isomorphisms(a, b, labels, 1, &cands, &mut out);
-    out.pop()
 }
 
 /// Whether two C-sets have as many parts of every type and variables of every attribute type.

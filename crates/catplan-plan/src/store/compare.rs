@@ -5,7 +5,7 @@
 
 use super::{same_tables, Scratch};
 use catplan_core::iso::Colours;
-use catplan_core::iso::{colours, isomorphism_around_seed, moving_colours, RigidSeed, TypeColours};
+use catplan_core::iso::{colours, moving_colours, RigidSeed, TypeColours};
 use catplan_core::{CSet, ObId, Part, Value};
 use rustc_hash::FxHashMap;
 
@@ -87,8 +87,8 @@ fn push_by_colour(cx: &[u64], cy: &[u64], sc: &mut Scratch) -> bool {
 /// reached from the seed's world, are isomorphic respecting labels: first the identity on the
 /// rigid types with the bijection the other colours give (where they are discrete), which
 /// decides every state the search reached twice by the same moves, then each symmetry of the
-/// rigid part (a state and its mirror image); the backtracking search among parts of equal
-/// colour only where the rigid part has too many symmetries or the other colours are not
+/// rigid part (a state and its mirror image); the exact test on colours refined over the whole
+/// world only where the rigid part has too many symmetries or the other colours are not
 /// discrete.
 pub(super) fn around_seed(x: &CSet, y: &CSet, seed: &RigidSeed, sc: &mut Scratch) -> Verdict {
     if !comparable(x, y) {
@@ -100,7 +100,9 @@ pub(super) fn around_seed(x: &CSet, y: &CSet, seed: &RigidSeed, sc: &mut Scratch
         if same_tables(x, y) {
             return Verdict::Same { exact: true, fast: true };
         }
-        match isomorphism_around_seed(x, y, true, seed, &cx, &cy) {
+        // (Refined to the end, the colours carry the changing parts into the rigid ones, which
+        // keeps the search narrow where the rigid part alone has many symmetries.)
+        match catplan_core::isomorphism(x, y, true) {
             Some(_) => Verdict::Same { exact: false, fast: false },
             None => Verdict::Different { fast: false },
         }
