@@ -152,68 +152,36 @@ const MOVING_ROUNDS: usize = 4;
 /// of states reached from the seed's world, and it costs the changing part of the world only:
 /// a robot moving through 4,000 doors colours the robot and where it is, not the doors.
 pub fn moving_colours(x: &CSet, labels: bool, seed: &RigidSeed) -> Colours {
-    let s = x.schema();
-    let moving = |o: ObId| !seed.rigid[o.idx()];
-    let mut col: Colours = s
-        .obs()
-        .map(|o| {
-            let own = |p| hash_of(|h| hash_own(h, x, o, p, labels));
-            if moving(o) {
-                x.parts(o).map(own).collect()
-            } else {
-                Vec::new()
-            }
-        })
-        .collect();
-    let mut classes = count_classes(&col);
-    let mut inc: Vec<u64> = Vec::new();
-    for _ in 0..MOVING_ROUNDS {
-        let next: Colours = s
-            .obs()
-            .map(|o| {
-                if !moving(o) {
-                    return Vec::new();
-                }
-                x.parts(o)
-                    .map(|p| {
-                        hash_of(|h| {
-                            col[o.idx()][p as usize].hash(h);
-                            for &hm in s.homs_out(o) {
-                                let (c, q) = (s.hom(hm).codom, x.subpart(p, hm) as usize);
-                                if moving(c) { col[c.idx()][q] } else { seed.col[c.idx()][q] }.hash(h);
-                            }
-                            for &hm in s.homs_in(o) {
-                                let d = s.hom(hm).dom;
-                                inc.clear();
-                                inc.extend(x.incident(p, hm).iter().map(|&z| col[d.idx()][z as usize]));
-                                inc.sort_unstable();
-                                inc.hash(h);
-                            }
-                        })
-                    })
-                    .collect()
-            })
-            .collect();
-        let n = count_classes(&next);
-        col = next;
-        if n == classes {
-            break;
-        }
-        classes = n;
-    }
-    col
+    refine_within(x, labels, &|o| !seed.rigid[o.idx()], Some(&seed.col), MOVING_ROUNDS)
 }
 
 /// Refinement over the types `only` allows (all if `None`), to the end.
 fn refine(x: &CSet, labels: bool, only: Option<&[bool]>) -> Colours {
+    refine_within(x, labels, &|o| only.is_none_or(|k| k[o.idx()]), None, x.size().max(1))
+}
+
+/// Refinement of the parts of the types `inside` allows, for at most `rounds` rounds or until
+/// the partition stops splitting: each round mixes into a part's colour those of its images
+/// (where an image's type is outside, its colour in `outside`, the seed's) and of its
+/// preimages inside. The other types' columns are left empty.
+fn refine_within(
+    x: &CSet,
+    labels: bool,
+    inside: &dyn Fn(ObId) -> bool,
+    outside: Option<&Colours>,
+    rounds: usize,
+) -> Colours {
     let s = x.schema();
-    let inside = |o: ObId| only.is_none_or(|k| k[o.idx()]);
     let own = |o: ObId, p: Part| hash_of(|h| hash_own(h, x, o, p, labels));
     let mut col: Colours =
         s.obs().map(|o| if inside(o) { x.parts(o).map(|p| own(o, p)).collect() } else { Vec::new() }).collect();
     let mut classes = count_classes(&col);
     let mut inc: Vec<u64> = Vec::new();
-    for _ in 0..x.size().max(1) {
+    for _ in 0..rounds {
+        let image = |col: &Colours, c: ObId, q: usize| match outside {
+            Some(out) if !inside(c) => out[c.idx()][q],
+            _ => col[c.idx()].get(q).copied().unwrap_or(0),
+        };
         let next: Colours = s
             .obs()
             .map(|o| {
@@ -225,7 +193,7 @@ fn refine(x: &CSet, labels: bool, only: Option<&[bool]>) -> Colours {
                         hash_of(|h| {
                             col[o.idx()][p as usize].hash(h);
                             for &hm in s.homs_out(o) {
-                                col[s.hom(hm).codom.idx()][x.subpart(p, hm) as usize].hash(h);
+                                image(&col, s.hom(hm).codom, x.subpart(p, hm) as usize).hash(h);
                             }
                             for &hm in s.homs_in(o).iter().filter(|&&hm| inside(s.hom(hm).dom)) {
                                 let d = s.hom(hm).dom;
