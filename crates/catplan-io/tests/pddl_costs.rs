@@ -108,12 +108,6 @@ fn stated_cost(ipc: &str) -> f64 {
     line["; cost = ".len()..].split_whitespace().next().unwrap().parse().unwrap()
 }
 
-fn run(task: &PddlTask, a: Algorithm, h: HeuristicKind, ground: bool, secs: u64) -> catplan_plan::SearchResult {
-    let mut c = SearchConfig { ground, ..SearchConfig::new(a, h) };
-    c.limits.max_time = Some(std::time::Duration::from_secs(secs));
-    plan(&task.problem, &c).expect("the search runs")
-}
-
 /// The plan validates, its IPC form states the cost the search reports, reads back, and VAL
 /// (when available) accepts it with that value.
 fn check_plan(task: &PddlTask, r: &catplan_plan::SearchResult, files: (&Path, &Path), val: Option<&Path>, what: &str) {
@@ -139,13 +133,13 @@ fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
         for (a, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Ucs, HeuristicKind::Blind)] {
             for ground in [true, false] {
                 let what = format!("{name} {a:?}/{h:?} ground={ground}");
-                let r = run(&task, a, h, ground, 60);
+                let r = run_on(&task, a, h, ground, 60);
                 assert_eq!(r.status, Status::Solved, "{what}");
                 assert_eq!(r.cost, Some(optimal), "{what}");
                 check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
             }
         }
-        let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, 60);
+        let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, 60);
         check_plan(&task, &r, (&dp, &pp), val.as_deref(), &format!("{name} lazy GBFS"));
         // Fast Downward refuses fractional numbers.
         if let Some(fd) = fd.as_ref().filter(|_| optimal.fract() == 0.0) {
@@ -231,7 +225,7 @@ fn the_export_writes_a_cost_read_from_the_match_as_a_function() {
     // confirm on the exported files.
     let back = load(&d, &p).unwrap_or_else(|e| panic!("{}\n{d}\n{p}", e.render("domain.pddl", &d)));
     let (dp, pp) = files(&d, &p);
-    let r = run(&back, Algorithm::Astar, HeuristicKind::HMax, true, 60);
+    let r = run_on(&back, Algorithm::Astar, HeuristicKind::HMax, true, 60);
     assert_eq!(r.cost, Some(5.0));
     check_plan(&back, &r, (&dp, &pp), val.as_deref(), "exported chain");
     if let Some(fd) = &fd {
@@ -270,7 +264,7 @@ fn an_ipc_woodworking_plan_is_val_valid_with_the_cost_catplan_reports() {
     let dir = ipc_dir().join("woodworking-sat11-strips");
     let (dp, pp) = (dir.join("domain.pddl"), dir.join("p10.pddl"));
     let task = load(&std::fs::read_to_string(&dp).unwrap(), &std::fs::read_to_string(&pp).unwrap()).unwrap();
-    let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, 120);
+    let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, 120);
     assert_eq!(r.status, Status::Solved);
     check_plan(&task, &r, (&dp, &pp), val.as_deref(), "woodworking p10");
 }

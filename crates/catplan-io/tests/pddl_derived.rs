@@ -7,7 +7,7 @@
 mod pddl_support;
 
 use catplan_io::pddl::{load, PddlTask};
-use catplan_plan::{plan, validate, Algorithm, HeuristicKind, SearchConfig, Status};
+use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig, Status};
 use pddl_support::*;
 use std::path::{Path, PathBuf};
 
@@ -64,24 +64,6 @@ fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
 
 fn run(task: &PddlTask, a: Algorithm, h: HeuristicKind, secs: u64) -> catplan_plan::SearchResult {
     run_on(task, a, h, true, secs)
-}
-
-/// The search on the ground form (`ground`) or on C-sets.
-fn run_on(task: &PddlTask, a: Algorithm, h: HeuristicKind, ground: bool, secs: u64) -> catplan_plan::SearchResult {
-    let mut c = SearchConfig { ground, ..SearchConfig::new(a, h) };
-    c.limits.max_time = Some(std::time::Duration::from_secs(secs));
-    plan(&task.problem, &c).expect("the search runs")
-}
-
-/// The plan validates, reads back from its IPC form, and VAL (when available) accepts it.
-fn check_plan(task: &PddlTask, r: &catplan_plan::SearchResult, files: (&Path, &Path), val: Option<&Path>, what: &str) {
-    validate(&task.problem, &r.steps).unwrap_or_else(|e| panic!("{what}: {e}"));
-    let ipc = task.ipc_plan(&r.steps);
-    let back = task.steps_from_ipc(&ipc).unwrap_or_else(|e| panic!("{what}: {}", e.render("plan", &ipc)));
-    assert_eq!(task.ipc_plan(&back), ipc, "{what}");
-    if let Some(val) = val {
-        val_check(val, files.0, files.1, &ipc).unwrap_or_else(|e| panic!("{what}: {e}"));
-    }
 }
 
 #[test]

@@ -7,8 +7,8 @@
 
 mod pddl_support;
 
-use catplan_io::pddl::{load, PddlTask};
-use catplan_plan::{plan, validate, Algorithm, HeuristicKind, SearchConfig, Status};
+use catplan_io::pddl::load;
+use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig, Status};
 use pddl_support::*;
 use std::path::{Path, PathBuf};
 
@@ -73,23 +73,6 @@ fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
     (dp, pp)
 }
 
-fn run(task: &PddlTask, a: Algorithm, h: HeuristicKind, ground: bool, secs: u64) -> catplan_plan::SearchResult {
-    let mut c = SearchConfig { ground, ..SearchConfig::new(a, h) };
-    c.limits.max_time = Some(std::time::Duration::from_secs(secs));
-    plan(&task.problem, &c).expect("the search runs")
-}
-
-/// The plan validates, reads back from its IPC form, and VAL (when available) accepts it.
-fn check_plan(task: &PddlTask, r: &catplan_plan::SearchResult, files: (&Path, &Path), val: Option<&Path>, what: &str) {
-    validate(&task.problem, &r.steps).unwrap_or_else(|e| panic!("{what}: {e}"));
-    let ipc = task.ipc_plan(&r.steps);
-    let back = task.steps_from_ipc(&ipc).unwrap_or_else(|e| panic!("{what}: {}", e.render("plan", &ipc)));
-    assert_eq!(task.ipc_plan(&back), ipc, "{what}");
-    if let Some(val) = val {
-        val_check(val, files.0, files.1, &ipc).unwrap_or_else(|e| panic!("{what}: {e}"));
-    }
-}
-
 #[test]
 fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
     let (val, fd) = (validate_tool(), fast_downward_tool());
@@ -99,7 +82,7 @@ fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
         for (a, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Bfs, HeuristicKind::Blind)] {
             for ground in [true, false] {
                 let what = format!("{name} {a:?}/{h:?} ground={ground}");
-                let r = run(&task, a, h, ground, 60);
+                let r = run_on(&task, a, h, ground, 60);
                 assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
                 if optimal.is_some() {
                     check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
@@ -142,7 +125,7 @@ fn every_pathways_problem_imports_and_its_plans_are_val_valid() {
         let (dp, pp) = (dir.join(format!("domain_p{n:02}.pddl")), dir.join(format!("p{n:02}.pddl")));
         let (d, p) = (std::fs::read_to_string(&dp).unwrap(), std::fs::read_to_string(&pp).unwrap());
         let task = load(&d, &p).unwrap_or_else(|e| panic!("pathways p{n:02}: {}", e.render("domain.pddl", &d)));
-        let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, if n <= 5 { 60 } else { 3 });
+        let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, if n <= 5 { 60 } else { 3 });
         if r.solved() {
             check_plan(&task, &r, (&dp, &pp), val.as_deref(), &format!("pathways p{n:02}"));
             solved += 1;
@@ -164,7 +147,7 @@ fn a_forall_that_needs_a_negative_literal_inside_becomes_a_derived_predicate() {
     let p = std::fs::read_to_string(&pp).unwrap();
     let task = load(&d, &p).unwrap_or_else(|e| panic!("{}", e.render("domain.pddl", &d)));
     assert!(!task.problem.derived.is_empty());
-    let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, false, 60);
+    let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, false, 60);
     assert!(r.solved(), "{:?}", r.status);
     check_plan(&task, &r, (&dp, &pp), val.as_deref(), "miconic-fulladl f1-0");
 }

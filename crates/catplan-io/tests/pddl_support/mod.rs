@@ -159,3 +159,33 @@ pub fn applicable(task: &catplan_io::pddl::PddlTask) -> Vec<String> {
     v.sort();
     v
 }
+
+/// The search `a` with `h` on the task, on the ground form (`ground`) or on C-sets, within `secs`.
+pub fn run_on(
+    task: &catplan_io::pddl::PddlTask,
+    a: catplan_plan::Algorithm,
+    h: catplan_plan::HeuristicKind,
+    ground: bool,
+    secs: u64,
+) -> catplan_plan::SearchResult {
+    let mut c = catplan_plan::SearchConfig { ground, ..catplan_plan::SearchConfig::new(a, h) };
+    c.limits.max_time = Some(std::time::Duration::from_secs(secs));
+    catplan_plan::plan(&task.problem, &c).expect("the search runs")
+}
+
+/// The plan validates, reads back from its IPC form, and VAL (when available) accepts it.
+pub fn check_plan(
+    task: &catplan_io::pddl::PddlTask,
+    r: &catplan_plan::SearchResult,
+    files: (&Path, &Path),
+    val: Option<&Path>,
+    what: &str,
+) {
+    catplan_plan::validate(&task.problem, &r.steps).unwrap_or_else(|e| panic!("{what}: {e}"));
+    let ipc = task.ipc_plan(&r.steps);
+    let back = task.steps_from_ipc(&ipc).unwrap_or_else(|e| panic!("{what}: {}", e.render("plan", &ipc)));
+    assert_eq!(task.ipc_plan(&back), ipc, "{what}");
+    if let Some(val) = val {
+        val_check(val, files.0, files.1, &ipc).unwrap_or_else(|e| panic!("{what}: {e}"));
+    }
+}
