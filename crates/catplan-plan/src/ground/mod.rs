@@ -164,8 +164,8 @@ impl GroundTask {
             return Err("a rule with forall blocks where rules change attribute values");
         }
         let derivations = problem.derived.derivations().iter().map(|d| d.rule().clone());
-        if !problem.derived.is_empty() && (changing.contains(&true) || !growth.block_of.is_empty()) {
-            return Err("derived relations beside changing values or forall blocks");
+        if !problem.derived.is_empty() && changing.contains(&true) {
+            return Err("derived relations beside changing values");
         }
         // Reachability runs the derivations too (as rules that add their facts).
         let all_rules: Vec<Rule> = growth.rules.iter().cloned().chain(derivations).collect();

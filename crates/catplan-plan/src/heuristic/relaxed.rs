@@ -46,7 +46,6 @@
 //! every part a rule creates is such a relation, its applications look the duplicates up
 //! ([`probe`]) and rewrite only when one is missing.
 
-use crate::goal::with_pin_labels;
 use crate::limits::Clock;
 use crate::problem::Problem;
 use crate::successor::Successors;
@@ -63,6 +62,9 @@ use thiserror::Error;
 pub(crate) use crate::rows::Rows;
 
 mod axioms;
+mod blocks;
+mod goal;
+mod goal_absence;
 mod interval;
 mod negation;
 mod numeric;
@@ -73,6 +75,9 @@ mod view;
 pub(crate) use numeric::Reading;
 pub(crate) use view::{changes_attributes, on_all_legs};
 
+use blocks::BlockBases;
+use goal::GoalMatches;
+use goal_absence::{goal_absences, GoalAbsence};
 use negation::{add_negations, forbidden_facts, Forbidden, Grounded};
 use numeric::{Numeric, Reach};
 use relevance::{relevant_bindings, Binding};
@@ -227,12 +232,19 @@ pub(crate) struct Relaxation {
     /// Per rule of the problem, the relaxed rule of its first `forall` block (its conditional
     /// effects follow the problem's rules, [`view`]).
     first_block: Vec<usize>,
+    /// What the block actions name as preferred operators ([`blocks`]).
+    blocks: BlockBases,
+    /// The view's first derivation: actions of it and the rules after it are axioms'.
+    axioms_from: u32,
     parts: Vec<RuleParts>,
     offsets: Vec<Vec<usize>>,
     init_facts: FactCols,
     goal_fact: u32,
     /// The negated facts `(f, ¬f)`: `¬f` holds where `f` does not.
     negated: Vec<(u32, u32)>,
+    /// Per fact: whether it is a negated fact the goal needs ([`goal_absence`]), which even
+    /// an evaluation without negative conditions reads.
+    goal_negation: Vec<bool>,
     /// Facts present in every reachable state (left out of preconditions).
     always: Vec<bool>,
     // Evaluation buffers.
@@ -621,9 +633,11 @@ impl Relaxation {
     /// without.
     pub(crate) fn build(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<Relaxation, RelaxError> {
         let pinned_away = pin_forbids(&problem.goal);
+        let absences = goal_absences(&problem.goal);
         let first_block = view::first_blocks(&problem.rules);
         let numbers = || Numeric::new(problem, init);
         let derived: Vec<bool> = problem.schema.obs().map(|o| problem.derived.is_derived(o)).collect();
+        let (original, n_derivations) = (&problem.rules, problem.derived.derivations().len());
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
         let succ = &Successors::new(&problem.rules);
@@ -631,12 +645,16 @@ impl Relaxation {
             // Split rules keep no whole matches, which negated facts read: only plain relaxations split.
             let split_from = (!negation).then_some(split::WORTH_SPLITTING);
             let parts = (problem, init, numbers());
-            let mut r = Self::build_with(parts, succ, (negation, &derived), split_from, cap, &pinned_away, deadline)?;
+            // The goal's forbidden facts are negated facts: only where those are built.
+            let goal = (&pinned_away[..], if negation { &absences[..] } else { &[][..] });
+            let mut r = Self::build_with(parts, succ, (negation, &derived), split_from, cap, goal, deadline)?;
+            r.blocks = BlockBases::new(&r, original, &first_block);
+            r.axioms_from = (problem.rules.len() - n_derivations) as u32;
             r.first_block = first_block.clone();
             Ok(r)
         };
         let plain = build(false, MAX_ACTIONS)?;
-        if !problem.rules.iter().any(|r| !forbidden_facts(r).is_empty()) {
+        if absences.is_empty() && !problem.rules.iter().any(|r| !forbidden_facts(r).is_empty()) {
             return Ok(plain);
         }
         // Without its negative conditions a derived fact's relevance stops short (its absence
@@ -660,7 +678,7 @@ impl Relaxation {
         (negation, derived): (bool, &[bool]),
         split_from: Option<f64>,
         max_actions: usize,
-        pinned_away: &[PinForbid],
+        (pinned_away, absences): (&[PinForbid], &[GoalAbsence]),
         deadline: Option<Instant>,
     ) -> Result<Relaxation, RelaxError> {
         let mut clock = Clock::new(deadline);
@@ -726,7 +744,7 @@ impl Relaxation {
         // Goal relevance: only matches that agree with one of a rule's relevant bindings are
         // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
         let writers = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], Numeric::writers);
-        let relevance = relevant_bindings(problem, &parts, &u, &writers, derived);
+        let relevance = relevant_bindings(problem, &parts, &u, (&writers, derived), absences);
         let whole = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], |n| n.numeric_rules(problem));
         let mut splits = match split_from {
             Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, (from, &whole)),
@@ -847,8 +865,17 @@ impl Relaxation {
                 }
             }
         }
+        // Goal actions: every relaxed match of the goal (pins respected), with its numeric
+        // conditions (numbered before the goal fact) and the facts its forbidden facts' blocks
+        // forbid ([`goal_absence`]), which become negated facts.
+        let matches = GoalMatches { u: &u, gid: &gid, pinned_away, absences };
+        let goal_matches = matches.find(&problem.goal, numeric.as_mut(), &mut n_facts);
+        let mut forbidden_by_goal: Vec<u32> = goal_matches.iter().flat_map(|(_, f)| f.iter().copied()).collect();
+        forbidden_by_goal.sort_unstable();
+        forbidden_by_goal.dedup();
         let grounded = Grounded { u: &u, gid: &gid, rule_of: &rule_of, match_facts: &match_facts };
-        let mut negated = add_negations(&grounded, &parts, &offsets, &mut n_facts, &mut pre, &mut add);
+        let mut negated =
+            add_negations(&grounded, &parts, &offsets, &forbidden_by_goal, &mut n_facts, &mut pre, &mut add);
         if derived.contains(&true) {
             let mut derived_fact = vec![false; n_facts as usize];
             for o in s.obs().filter(|o| derived.get(o.idx()) == Some(&true)) {
@@ -870,34 +897,14 @@ impl Relaxation {
         if n_facts as usize > MAX_FACTS {
             return Err(RelaxError::TooLarge { what: "facts", cap: MAX_FACTS });
         }
-        // Goal actions: every relaxed match of the goal (pins respected), with its numeric
-        // conditions (numbered before the goal fact).
-        let gp = with_pin_labels(&problem.goal.pattern, &problem.goal.pins);
-        let gplan = SearchPlan::compile(&gp, &HomOptions { labels: true, ..Default::default() }, &[]);
-        let gtops = tops(&gp);
-        let mut seen: FxHashSet<Box<[u32]>> = FxHashSet::default();
-        let mut goal_needs: Vec<Box<[u32]>> = Vec::new();
-        let _ = gplan.run(&u, &[], None, &mut |a| {
-            let away = |f: &PinForbid| f.iter().all(|(o, x, l)| u.label(*o, a.get(*o, *x)) == Some(&**l));
-            if pinned_away.iter().any(away) {
-                return ControlFlow::Continue(());
-            }
-            let mut needs: Vec<u32> = gtops.iter().map(|&(o, x)| gid[o.idx()][a.get(o, x) as usize]).collect();
-            if let Some(n) = numeric.as_mut() {
-                needs.extend(n.goal(&|o, x| a.get(o, x), &mut n_facts));
-            }
-            needs.sort_unstable();
-            needs.dedup();
-            let needs: Box<[u32]> = needs.into();
-            if seen.insert(needs.clone()) {
-                goal_needs.push(needs);
-            }
-            ControlFlow::Continue(())
-        });
         let (goal_fact, first_goal) = (n_facts, cost_of.len());
-        for needs in goal_needs {
+        let neg_of: FxHashMap<u32, u32> = negated.iter().copied().collect();
+        let mut goal_negation = vec![false; n_facts as usize + 1];
+        for (needs, forbidden) in goal_matches {
+            let absent = forbidden.iter().filter_map(|f| neg_of.get(f).copied());
+            let absent: Vec<u32> = absent.inspect(|&nf| goal_negation[nf as usize] = true).collect();
             cost_of.push(0.0);
-            pre.push(needs.iter().copied());
+            pre.push(needs.iter().copied().chain(absent));
             add.push([goal_fact]);
         }
         // Initial facts of object types no rule deletes are in every reachable state: drop them
@@ -940,11 +947,14 @@ impl Relaxation {
             action_index,
             creations,
             first_block: Vec::new(),
+            blocks: BlockBases::default(),
+            axioms_from: u32::MAX,
             parts,
             offsets,
             init_facts,
             goal_fact,
             negated,
+            goal_negation,
             cost: vec![f64::INFINITY; n_all],
             always,
             queue: Queue::new(),
@@ -1094,7 +1104,7 @@ impl Relaxation {
         let each = (0..self.n_pre.len())
             .map(|a| {
                 let aux = self.adds(a).first().is_some_and(|&f| self.auxiliary[f as usize]);
-                if a >= first_goal || aux {
+                if a >= first_goal || aux || self.is_axiom(a) {
                     0.0
                 } else {
                     adapt(self.given.of(a))
@@ -1104,9 +1114,16 @@ impl Relaxation {
         self.costs = ActionCosts::new(each, first_goal);
     }
 
-    /// Whether the rules' ground actions cost different amounts (zero included).
+    /// Whether the rules' ground actions cost different amounts (zero included; axioms, which
+    /// cost nothing, left out).
     pub(crate) fn has_varied_costs(&self) -> bool {
-        self.given.same != Some(1.0)
+        self.given.same != Some(1.0) && (0..self.given.first_goal).any(|a| !self.is_axiom(a) && self.given.of(a) != 1.0)
+    }
+
+    /// Whether relaxed action `a` is an axiom's (a derivation's, or a negated derived fact's
+    /// achiever): it costs nothing whatever the costs are adapted to, as in Fast Downward.
+    fn is_axiom(&self, a: usize) -> bool {
+        self.action_rule.get(a).is_some_and(|&r| r >= self.axioms_from)
     }
 
     /// Whether some negative condition is part of the relaxation ([`negation`]).
@@ -1150,7 +1167,7 @@ impl Relaxation {
             if (a as usize) < self.costs.first_goal {
                 total += self.costs.of(a as usize);
                 if pre.iter().all(|&p| self.cost[p as usize] == 0.0) {
-                    preferred.push(a);
+                    preferred.push(self.blocks.name(a));
                 }
             }
             stack.extend_from_slice(pre);
@@ -1269,7 +1286,21 @@ impl Relaxation {
     /// reaches is its costliest: hmax takes that one, hadd and hFF (`ADD`) sum them all.
     /// Without `negation` every negated fact holds from the start.
     fn sweep<const ADD: bool>(&mut self, facts: &FactCols, negation: bool) {
-        let Relaxation { cost, achiever, slots, queue, pre_of, costs, add, always, n_pre, negated, numeric, .. } = self;
+        let Relaxation {
+            cost,
+            achiever,
+            slots,
+            queue,
+            pre_of,
+            costs,
+            add,
+            always,
+            n_pre,
+            negated,
+            goal_negation,
+            numeric,
+            ..
+        } = self;
         cost.fill(f64::INFINITY);
         achiever.fill(u32::MAX);
         for (s, &n) in slots.iter_mut().zip(n_pre.iter()) {
@@ -1286,8 +1317,10 @@ impl Relaxation {
             }
         }
         // `¬f` holds where `f` does not; an initial fact of a type no rule deletes always holds.
+        // Without negation every `¬f` holds but the goal's own.
         for &(f, nf) in negated.iter() {
-            if !negation || (!always[f as usize] && cost[f as usize] > 0.0) {
+            let ignored = !negation && !goal_negation[nf as usize];
+            if ignored || (!always[f as usize] && cost[f as usize] > 0.0) {
                 cost[nf as usize] = 0.0;
                 queue.push(0.0, nf);
             }
@@ -1379,6 +1412,7 @@ impl Relaxation {
         debug_assert_eq!(images.len(), lhs.lhs().size(), "a flat match of the rule");
         let rp = &self.parts[rule];
         let key: SmallVec<[u32; 16]> = rp.key.iter().map(|&i| facts[rp.flat[i].0.idx()][images[i] as usize]).collect();
-        self.action_index[rule].get(key.as_slice()).copied()
+        let stand_in = || self.blocks.stand_in.get(rule)?.get(key.as_slice());
+        self.action_index[rule].get(key.as_slice()).or_else(stand_in).copied()
     }
 }

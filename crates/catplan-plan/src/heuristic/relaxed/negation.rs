@@ -81,18 +81,20 @@ pub(super) struct Grounded<'a> {
 
 /// Adds the negated facts: numbers them from `n_facts` on, appends them to the preconditions of
 /// the actions whose NACs forbid their facts and to the effects of the actions that delete
-/// those facts. Returns the pairs `(f, ¬f)`.
+/// those facts; the facts of `also` (those the goal forbids) are negated too. Returns the
+/// pairs `(f, ¬f)`.
 pub(super) fn add_negations(
     g: &Grounded<'_>,
     parts: &[RuleParts],
     offsets: &[Vec<usize>],
+    also: &[u32],
     n_facts: &mut u32,
     pre: &mut Rows,
     add: &mut Rows,
 ) -> Vec<(u32, u32)> {
     // Without single-fact NACs there is nothing to add (and split rules' actions, which only
     // plain relaxations have, keep no whole match to read).
-    if parts.iter().all(|rp| rp.forbidden.is_empty()) {
+    if also.is_empty() && parts.iter().all(|rp| rp.forbidden.is_empty()) {
         return Vec::new();
     }
     let mut elem_of: Vec<Part> = vec![0; *n_facts as usize];
@@ -103,6 +105,11 @@ pub(super) fn add_negations(
     }
     let mut neg_of: FxHashMap<u32, u32> = FxHashMap::default();
     let mut pairs = Vec::new();
+    for &f in also {
+        neg_of.insert(f, *n_facts);
+        pairs.push((f, *n_facts));
+        *n_facts += 1;
+    }
     let n_actions = g.rule_of.len();
     let mut new_pre = Rows::new();
     for a in 0..n_actions {

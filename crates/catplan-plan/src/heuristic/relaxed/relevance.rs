@@ -1,6 +1,7 @@
 //! Goal relevance: which ground actions the relaxation needs to build (see
 //! [`relevant_bindings`]).
 
+use super::goal_absence::GoalAbsence;
 use super::{tops, Forbidden, RuleParts};
 use crate::problem::Problem;
 use catplan_core::{CSet, HomId, ObId, Part, Rule, UNDEF};
@@ -112,7 +113,8 @@ fn regress(rule: &Rule, t: &Template, p: Part) -> Vec<(ObId, Part, Part)> {
 ///
 /// Relevant facts are described by [`Template`]s. The goal's templates are its top parts
 /// with every hom whose target the pins determine (a pinned part matches the one initial
-/// element with its label; a determined part determines what its homs point at). A rule
+/// element with its label; a determined part determines what its homs point at), and the
+/// absences of the facts its `forbid` blocks forbid ([`super::goal_absence`]). A rule
 /// regresses a template `(o, C)` through each part `p` of type `o` it creates: for each
 /// `(h, x)` in `C` with `p.h` a kept part, that kept part must match `x`; the binding is
 /// everything this determines in the precondition `L`, and the templates of `L`'s top parts
@@ -151,8 +153,8 @@ pub(super) fn relevant_bindings(
     problem: &Problem,
     parts: &[RuleParts],
     u: &CSet,
-    writers: &[bool],
-    derived: &[bool],
+    (writers, derived): (&[bool], &[bool]),
+    absences: &[GoalAbsence],
 ) -> Vec<Vec<Binding>> {
     let s = &problem.schema;
     let all = || problem.rules.iter().map(|_| vec![Vec::new()]).collect();
@@ -175,6 +177,9 @@ pub(super) fn relevant_bindings(
     };
     for (o, p) in tops(gp) {
         add_template(&mut templates, template_of(gp, &gdet, o, p));
+    }
+    for a in absences {
+        add_template(&mut templates, Template { ob: a.ob(), cons: a.known_legs(u, &gdet), absent: true });
     }
     let mut bindings: Vec<Vec<Binding>> = problem.rules.iter().map(|_| Vec::new()).collect();
     for (ri, rule) in problem.rules.iter().enumerate().filter(|&(ri, _)| writers[ri]) {
