@@ -35,8 +35,19 @@ fn hand_made() -> Vec<(String, String, f64)> {
         // p1 is a VIP: the lift stops only at its floors until it is served, so p1 first:
         // up f0 f2; stop f2; down f2 f0; stop f0; then p0: up f0 f1; stop f1; up f1 f2; stop f2.
         ("vip".into(), three_floors("vip", "(vip p1)"), 8.0),
+        // p1 may not be left alone: the lift stops at its floor f1 only with an attendant
+        // there, here p0 riding on to f2 (boarded by a conditional effect, not a starting
+        // fact): stop f0 (p0 boards); up f0 f1; stop f1 (p1 boards); up f1 f2; stop f2.
+        ("attended".into(), ATTENDED.into(), 5.0),
     ]
 }
+
+/// Two passengers to f2: the attendant p0 from f0, p1 (never alone) from f1.
+const ATTENDED: &str = "(define (problem attended) (:domain miconic)
+  (:objects p0 p1 - passenger f0 f1 f2 - floor)
+  (:init (above f0 f1) (above f0 f2) (above f1 f2) (attendant p0) (never_alone p1)
+    (origin p0 f0) (destin p0 f2) (origin p1 f1) (destin p1 f2) (lift-at f0))
+  (:goal (forall (?p - passenger) (served ?p))))";
 
 fn files(name: &str, p: &str) -> (PathBuf, PathBuf) {
     let pp = scratch(&format!("{name}.pddl"));
@@ -94,5 +105,44 @@ fn a_universal_goal_is_estimated_as_fast_downward_does() {
         // hmax: each of the three steps is needed after the one before.
         let r = run_on(&task, Algorithm::Astar, HeuristicKind::HMax, ground, 60);
         assert_eq!(r.stats.initial_h, Some(3.0), "ground={ground} hmax: {:?}", r.stats);
+    }
+}
+
+/// A lamp is lit only by a conditional effect: `flip` lights every lamp in the room, and its
+/// base (being in the room) adds nothing; `walk` leads through doors that do not matter.
+const LAMPS: &str = "(define (domain lamps)
+  (:requirements :adl :typing)
+  (:types room lamp)
+  (:predicates (at ?r - room) (door ?a ?b - room) (in ?l - lamp ?r - room) (lit ?l - lamp))
+  (:action walk :parameters (?a ?b - room)
+    :precondition (and (at ?a) (door ?a ?b)) :effect (and (not (at ?a)) (at ?b)))
+  (:action flip :parameters (?r - room)
+    :precondition (at ?r) :effect (forall (?l - lamp) (when (in ?l ?r) (lit ?l)))))";
+
+/// Three lamps in r0, where the robot is; doors from r0 to five other rooms and back.
+const LAMPS_PROBLEM: &str = "(define (problem three) (:domain lamps)
+  (:objects r0 r1 r2 r3 r4 r5 - room l1 l2 l3 - lamp)
+  (:init (at r0) (in l1 r0) (in l2 r0) (in l3 r0)
+    (door r0 r1) (door r0 r2) (door r0 r3) (door r0 r4) (door r0 r5)
+    (door r1 r0) (door r2 r0) (door r3 r0) (door r4 r0) (door r5 r0))
+  (:goal (and (lit l1) (lit l2) (lit l3))))";
+
+#[test]
+fn a_step_whose_conditional_effects_reach_the_goal_is_counted_once() {
+    let val = validate_tool();
+    let (dp, pp) = (scratch("lamps-domain.pddl"), scratch("lamps-problem.pddl"));
+    std::fs::write(&dp, LAMPS).unwrap();
+    std::fs::write(&pp, LAMPS_PROBLEM).unwrap();
+    let task = task(&dp, &pp);
+    for ground in [true, false] {
+        let what = format!("ground={ground}");
+        let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, ground, 60);
+        // One step, `flip r0`, whose three conditional effects reach the goal: Fast Downward's
+        // relaxed plan holds the operator once (hFF 1), not once per effect (3). The three
+        // block actions name the step (its base has no relaxed action: it adds nothing), the
+        // name preferred operators use too.
+        assert_eq!(r.stats.initial_h, Some(1.0), "{what}: {:?}", r.stats);
+        assert_eq!(r.cost, Some(1.0), "{what}");
+        check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
     }
 }

@@ -319,7 +319,7 @@ fn clean(task: &NTask, compat: &Compat, mut p: Proto) -> Option<Proto> {
 }
 
 /// Leaves out rules that can never apply: a precondition atom of a predicate that is never
-/// true (not initially, added by no rule), a static precondition on constants that does not
+/// true (not initially, added by no rule nor by its `forall` effects), a static precondition on constants that does not
 /// hold, a variable that no object satisfies the static unary preconditions of, a negative
 /// static condition on constants that holds. Repeated until nothing changes.
 fn prune_static(task: &NTask, mut protos: Vec<Proto>) -> Vec<Proto> {
@@ -333,6 +333,10 @@ fn prune_static(task: &NTask, mut protos: Vec<Proto>) -> Vec<Proto> {
         for p in &protos {
             for a in p.add.iter().chain(&p.del) {
                 changes[a.pred] = true;
+            }
+            // Its action's `forall` effects (conditional ones) add and delete too.
+            for f in &task.actions[p.action].forall {
+                f.add.iter().chain(&f.del).for_each(|a| changes[a.pred] = true);
             }
         }
         let before = protos.len();

@@ -251,6 +251,9 @@ pub(crate) struct Relaxation {
     queue: Queue,
     marked: Vec<bool>,
     in_plan: Vec<bool>,
+    /// Per relaxed action: whether the real step it names ([`blocks`]) is counted already (a
+    /// step's conditional effects count once, as Fast Downward counts an operator once).
+    counted: Vec<bool>,
     cost: Vec<f64>,
     achiever: Vec<u32>,
     /// Per ground action, and one more to end the last one's effects.
@@ -960,6 +963,7 @@ impl Relaxation {
             queue: Queue::new(),
             marked: vec![false; n_all],
             in_plan: vec![false; n_actions],
+            counted: vec![false; n_actions],
             achiever: vec![u32::MAX; n_all],
             elem_of: {
                 let mut e = vec![UNDEF; n_all];
@@ -1152,6 +1156,7 @@ impl Relaxation {
         // Extract the relaxed plan (best supporters by the sweep's costs).
         self.marked.fill(false);
         self.in_plan.fill(false);
+        self.counted.fill(false);
         let mut stack = vec![self.goal_fact];
         let mut total = 0.0;
         let mut preferred = Vec::new();
@@ -1165,9 +1170,12 @@ impl Relaxation {
             }
             let pre = self.pre.row(a as usize);
             if (a as usize) < self.costs.first_goal {
-                total += self.costs.of(a as usize);
+                let step = self.blocks.name(a);
+                if !std::mem::replace(&mut self.counted[step as usize], true) {
+                    total += self.costs.of(a as usize);
+                }
                 if pre.iter().all(|&p| self.cost[p as usize] == 0.0) {
-                    preferred.push(self.blocks.name(a));
+                    preferred.push(step);
                 }
             }
             stack.extend_from_slice(pre);
