@@ -28,7 +28,7 @@ expansions / the planner's own search time, per problem, and per domain the medi
 catplan's rate to the peer's on the problems both solved with the same kind of search.
 
 Usage: python3 bench/pddl_compare.py [--time-limit 60] [--budget 2200] [--taskography 6] [--taskography-start 0]
-                                     [--sets ipc,taskography] [--planners a,b,...] [--dir DIR [--per-domain N]]
+                                     [--sets ipc,taskography] [--planners a,b,...] [--dir DIR [--per-domain N] [--domains a,b,...]]
                                      [--catplan BINARY] [--save-json F] [--load-json F]
                                      [--blind-on-taskography] [--out bench/PDDL_RESULTS.md]
 `--save-json` keeps every run's record; `--load-json` starts from such a file and runs only the
@@ -185,12 +185,13 @@ def spread(items, n):
     return [items[round(i * (len(items) - 1) / (n - 1))] for i in range(n)]
 
 
-def directory_problems(root, per_domain):
-    """Every domain folder under `root` and its problems (`per_domain` of them, spread), in order."""
+def directory_problems(root, per_domain, domains=None):
+    """Every domain folder under `root` (those named in `domains` if given) and its problems
+    (`per_domain` of them, spread), in order."""
     problems = []
     for d in sorted(os.listdir(root)):
         folder = os.path.join(root, d)
-        if not os.path.isdir(folder):
+        if not os.path.isdir(folder) or (domains and d not in domains):
             continue
         names = sorted((f for f in os.listdir(folder) if f.endswith(".pddl") and not is_domain_name(f)), key=natural_key)
         for f in spread(names, per_domain):
@@ -427,6 +428,7 @@ def main():
     ap.add_argument("--dir", help="a directory of domain folders (as ../shared/benchmarks/ipc) to run as well")
     ap.add_argument("--per-domain", type=int, default=0, help="with --dir: this many problems per domain, spread "
                     "from the first to the last (0: all)")
+    ap.add_argument("--domains", help="with --dir: only these domain folders (comma-separated)")
     ap.add_argument("--catplan", help="the catplan binary for catplan-default (default: build the release one)")
     ap.add_argument("--save-json", help="write every run's record to this file")
     ap.add_argument("--load-json", help="start from the records in this file (their planners are not run again)")
@@ -451,7 +453,7 @@ def main():
     if "taskography" in args.sets:
         problems += taskography_problems(args.taskography, args.taskography_start)
     if args.dir:
-        problems += directory_problems(args.dir, args.per_domain)
+        problems += directory_problems(args.dir, args.per_domain, args.domains and args.domains.split(","))
     results, skipped = [], []
     loaded = {}
     if args.load_json:
