@@ -146,3 +146,41 @@ fn a_step_whose_conditional_effects_reach_the_goal_is_counted_once() {
         check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
     }
 }
+
+/// `strip` forgets every colour of a part by a conditional deletion; `finish` needs the part
+/// not red. Only the deletion of a block reaches the condition, so the relaxation must keep
+/// that block's action (it creates nothing, but its deletion is read).
+const PAINT: &str = "(define (domain paint)
+  (:requirements :adl :typing)
+  (:types part colour)
+  (:constants red - colour)
+  (:predicates (painted ?x - part ?c - colour) (done ?x - part) (polished ?x - part))
+  (:action strip :parameters (?x - part) :precondition (not (polished ?x))
+    :effect (and (polished ?x) (forall (?c - colour) (when (painted ?x ?c) (not (painted ?x ?c))))))
+  (:action finish :parameters (?x - part)
+    :precondition (not (painted ?x red)) :effect (done ?x)))";
+
+const PAINT_PROBLEM: &str = "(define (problem red) (:domain paint)
+  (:objects a - part blue - colour)
+  (:init (painted a red) (painted a blue))
+  (:goal (done a)))";
+
+#[test]
+fn a_block_that_only_deletes_still_reaches_a_negative_condition() {
+    let (val, fd) = (validate_tool(), fast_downward_tool());
+    let (dp, pp) = (scratch("paint-domain.pddl"), scratch("paint-problem.pddl"));
+    std::fs::write(&dp, PAINT).unwrap();
+    std::fs::write(&pp, PAINT_PROBLEM).unwrap();
+    let task = task(&dp, &pp);
+    for ground in [true, false] {
+        // strip a; finish a: hmax sees both (the block's deletion gives "a is not red").
+        let r = run_on(&task, Algorithm::Astar, HeuristicKind::HMax, ground, 60);
+        assert_eq!((r.cost, r.stats.initial_h), (Some(2.0), Some(2.0)), "ground={ground}: {:?}", r.stats);
+        check_plan(&task, &r, (&dp, &pp), val.as_deref(), &format!("paint ground={ground}"));
+        let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, ground, 60);
+        assert_eq!((r.cost, r.stats.initial_h), (Some(2.0), Some(2.0)), "ground={ground} hff: {:?}", r.stats);
+    }
+    if let Some(fd) = &fd {
+        assert_eq!(fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan)), Some(2), "Fast Downward's optimal cost");
+    }
+}

@@ -638,6 +638,7 @@ impl Relaxation {
         let pinned_away = pin_forbids(&problem.goal);
         let absences = goal_absences(&problem.goal);
         let first_block = view::first_blocks(&problem.rules);
+        let idle = view::idle_blocks(problem);
         let numbers = || Numeric::new(problem, init);
         let derived: Vec<bool> = problem.schema.obs().map(|o| problem.derived.is_derived(o)).collect();
         let (original, n_derivations) = (&problem.rules, problem.derived.derivations().len());
@@ -650,7 +651,7 @@ impl Relaxation {
             let parts = (problem, init, numbers());
             // The goal's forbidden facts are negated facts: only where those are built.
             let goal = (&pinned_away[..], if negation { &absences[..] } else { &[][..] });
-            let mut r = Self::build_with(parts, succ, (negation, &derived), split_from, cap, goal, deadline)?;
+            let mut r = Self::build_with(parts, succ, (negation, &derived, &idle), split_from, cap, goal, deadline)?;
             r.blocks = BlockBases::new(&r, original, &first_block);
             r.axioms_from = (problem.rules.len() - n_derivations) as u32;
             r.first_block = first_block.clone();
@@ -678,7 +679,7 @@ impl Relaxation {
     fn build_with(
         (problem, init, mut numeric): (&Problem, &CSet, Option<Numeric>),
         succ: &Successors<'_>,
-        (negation, derived): (bool, &[bool]),
+        (negation, derived, idle): (bool, &[bool], &[bool]),
         split_from: Option<f64>,
         max_actions: usize,
         (pinned_away, absences): (&[PinForbid], &[GoalAbsence]),
@@ -747,7 +748,11 @@ impl Relaxation {
         // Goal relevance: only matches that agree with one of a rule's relevant bindings are
         // grounded (see [`relevant_bindings`]); each binding's search starts from its parts.
         let writers = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], Numeric::writers);
-        let relevance = relevant_bindings(problem, &parts, &u, (&writers, derived), absences);
+        let mut relevance = relevant_bindings(problem, &parts, &u, (&writers, derived), absences);
+        // Blocks whose rule's action does all they do are not grounded ([`view::idle_blocks`]).
+        for (ri, _) in idle.iter().enumerate().filter(|&(_, &i)| i) {
+            relevance[ri].clear();
+        }
         let whole = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], |n| n.numeric_rules(problem));
         let mut splits = match split_from {
             Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, (from, &whole)),

@@ -486,7 +486,7 @@ mod tests {
         let succ = Successors::new(&p.rules);
         // (Every rule whose split pays is split, however small the problem.)
         let from = split.then_some(0.0);
-        Relaxation::build_with((p, &init, None), &succ, (false, &[]), from, MAX_ACTIONS, (&[], &[]), None).unwrap()
+        Relaxation::build_with((p, &init, None), &succ, (false, &[], &[]), from, MAX_ACTIONS, (&[], &[]), None).unwrap()
     }
 
     #[test]

@@ -17,7 +17,7 @@
 //! estimates that read the state itself ([`super::super::Fallback`]).
 
 use crate::problem::{Goal, Problem};
-use catplan_core::{CSet, DerivedRelations, Morphism, Rule, Schema, SchemaBuilder};
+use catplan_core::{CSet, DerivedRelations, Morphism, ObId, Rule, Schema, SchemaBuilder};
 use std::borrow::Cow;
 use std::sync::Arc;
 
@@ -94,6 +94,37 @@ fn with_axioms(problem: &Problem, flat: Option<Vec<Rule>>) -> Option<Vec<Rule>> 
     let mut rules = flat.unwrap_or_else(|| problem.rules.clone());
     rules.extend(problem.derived.derivations().iter().map(|d| d.rule().clone()));
     Some(rules)
+}
+
+/// Per rule of the view ([`conditional_effects`]): whether it is a block's rule that the
+/// relaxation need not ground, because its rule's own action does all it does. Such a block
+/// creates nothing of its own (only deletes, as a frame axiom's "forget the old value"), and
+/// deletes no fact of a type some negative condition or goal `forbid` reads (whose absence a
+/// deletion would achieve); its action needs all its rule's action needs and adds the same,
+/// so hmax, hadd and the relaxed plans are what they were without it.
+pub(in crate::heuristic) fn idle_blocks(problem: &Problem) -> Vec<bool> {
+    let s = &problem.schema;
+    let mut read = vec![false; s.n_obs()];
+    let nacs =
+        problem.rules.iter().flat_map(Rule::and_blocks).chain(problem.derived.derivations().iter().map(|d| d.rule()));
+    let patterns =
+        nacs.flat_map(|r| r.nacs().iter().map(|n| &n.n)).chain(problem.goal.forbid.iter().map(|f| &f.pattern));
+    for n in patterns {
+        s.obs().filter(|&o| n.n_parts(o) > 0).for_each(|o| read[o.idx()] = true);
+    }
+    let mut out = vec![false; problem.rules.len()];
+    for r in &problem.rules {
+        out.extend(r.blocks().iter().map(|b| {
+            let br = b.rule();
+            let n = |x: &CSet, o: ObId| i64::from(x.n_parts(o));
+            let own = |x: &Rule, o: ObId| (n(x.rhs(), o) - n(x.glue(), o), n(x.lhs(), o) - n(x.glue(), o));
+            s.obs().all(|o| {
+                let ((made, gone), (base_made, base_gone)) = (own(br, o), own(r, o));
+                made == base_made && (gone == base_gone || !read[o.idx()])
+            })
+        }));
+    }
+    out
 }
 
 /// Per rule, the index in the view of its first block's rule ([`conditional_effects`]).
