@@ -105,12 +105,20 @@ fn with_axioms(problem: &Problem, flat: Option<Vec<Rule>>) -> Option<Vec<Rule>> 
 pub(in crate::heuristic) fn idle_blocks(problem: &Problem) -> Vec<bool> {
     let s = &problem.schema;
     let mut read = vec![false; s.n_obs()];
-    let nacs =
-        problem.rules.iter().flat_map(Rule::and_blocks).chain(problem.derived.derivations().iter().map(|d| d.rule()));
-    let patterns =
-        nacs.flat_map(|r| r.nacs().iter().map(|n| &n.n)).chain(problem.goal.forbid.iter().map(|f| &f.pattern));
-    for n in patterns {
-        s.obs().filter(|&o| n.n_parts(o) > 0).for_each(|o| read[o.idx()] = true);
+    // A negative condition or goal forbid reads the parts it adds to its pattern; a negated
+    // derived fact is achieved by deleting what its derivations match.
+    let mut mark = |n: &CSet, map: &Morphism| {
+        for o in s.obs().filter(|&o| n.parts(o).any(|y| !map.component(o).contains(&y))) {
+            read[o.idx()] = true;
+        }
+    };
+    let derivations = problem.derived.derivations().iter().map(|d| d.rule());
+    for r in problem.rules.iter().flat_map(Rule::and_blocks).chain(derivations.clone()) {
+        r.nacs().iter().for_each(|n| mark(&n.n, &n.map));
+    }
+    problem.goal.forbid.iter().for_each(|f| mark(&f.pattern, &f.map));
+    for d in derivations {
+        s.obs().filter(|&o| d.lhs().n_parts(o) > 0).for_each(|o| read[o.idx()] = true);
     }
     let mut out = vec![false; problem.rules.len()];
     for r in &problem.rules {
