@@ -722,6 +722,9 @@ impl Relaxation {
             relaxed.push(rr);
         }
         negation::keep_exact(&mut parts, &s);
+        let created = negation::created_types(&parts, &s);
+        let absences: Vec<GoalAbsence> = absences.iter().filter(|a| a.is_exact(&created)).cloned().collect();
+        let absences = &absences[..];
         if !negation {
             parts.iter_mut().for_each(|p| p.forbidden.clear());
         }

@@ -118,6 +118,15 @@ impl GoalAbsence {
         self.ob
     }
 
+    /// Whether the fact's legs point only at elements of types `created` does not mark: the
+    /// universe may fold elements that rules create into one, so a fact on them could stand
+    /// for another real fact than the match's (see [`super::negation::keep_exact`]).
+    pub(super) fn is_exact(&self, created: &[bool]) -> bool {
+        self.legs.iter().all(|(_, leg)| match leg {
+            Leg::Goal(o, _) | Leg::Pinned(o, _) => !created[o.idx()],
+        })
+    }
+
     /// The universe elements its legs must point at where known: the pinned elements, and the
     /// goal parts' elements that `det` determines (`UNDEF` where it does not).
     pub(super) fn known_legs(&self, u: &CSet, det: &[Vec<Part>]) -> Vec<(HomId, Part)> {

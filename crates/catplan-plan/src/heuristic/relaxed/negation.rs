@@ -56,15 +56,21 @@ pub(super) fn forbidden_facts(rule: &Rule) -> Vec<Forbidden> {
 /// presence would then forbid a step the real NAC allows, and the relaxation would no longer
 /// be optimistic. Elements of types no rule creates are the initial ones, one fact each.
 pub(super) fn keep_exact(parts: &mut [RuleParts], s: &catplan_core::Schema) {
+    let created = created_types(parts, s);
+    for rp in parts.iter_mut() {
+        rp.forbidden.retain(|fb| fb.legs.iter().all(|&(_, c, _)| !created[c.idx()]));
+    }
+}
+
+/// Per object type: whether some rule creates parts of it.
+pub(super) fn created_types(parts: &[RuleParts], s: &catplan_core::Schema) -> Vec<bool> {
     let mut created = vec![false; s.n_obs()];
-    for rp in parts.iter() {
+    for rp in parts {
         for &(o, _, _) in &rp.added {
             created[o.idx()] = true;
         }
     }
-    for rp in parts.iter_mut() {
-        rp.forbidden.retain(|fb| fb.legs.iter().all(|&(_, c, _)| !created[c.idx()]));
-    }
+    created
 }
 
 /// The ground actions as the relaxation built them, to be given negated facts.
