@@ -17,7 +17,7 @@
 //! estimates that read the state itself ([`super::super::Fallback`]).
 
 use crate::problem::{Goal, Problem};
-use catplan_core::{CSet, DerivedRelations, Morphism, Rule, Schema, SchemaBuilder};
+use catplan_core::{CSet, DerivedRelations, Morphism, ObId, Rule, Schema, SchemaBuilder};
 use std::borrow::Cow;
 use std::sync::Arc;
 
@@ -94,6 +94,45 @@ fn with_axioms(problem: &Problem, flat: Option<Vec<Rule>>) -> Option<Vec<Rule>> 
     let mut rules = flat.unwrap_or_else(|| problem.rules.clone());
     rules.extend(problem.derived.derivations().iter().map(|d| d.rule().clone()));
     Some(rules)
+}
+
+/// Per rule of the view ([`conditional_effects`]): whether it is a block's rule that the
+/// relaxation need not ground, because its rule's own action does all it does. Such a block
+/// creates nothing of its own (only deletes, as a frame axiom's "forget the old value"), and
+/// deletes no fact of a type some negative condition or goal `forbid` reads (whose absence a
+/// deletion would achieve); its action needs all its rule's action needs and adds the same,
+/// so hmax, hadd and the relaxed plans are what they were without it.
+pub(in crate::heuristic) fn idle_blocks(problem: &Problem) -> Vec<bool> {
+    let s = &problem.schema;
+    let mut read = vec![false; s.n_obs()];
+    // A negative condition or goal forbid reads the parts it adds to its pattern; a negated
+    // derived fact is achieved by deleting what its derivations match.
+    let mut mark = |n: &CSet, map: &Morphism| {
+        for o in s.obs().filter(|&o| n.parts(o).any(|y| !map.component(o).contains(&y))) {
+            read[o.idx()] = true;
+        }
+    };
+    let derivations = problem.derived.derivations().iter().map(|d| d.rule());
+    for r in problem.rules.iter().flat_map(Rule::and_blocks).chain(derivations.clone()) {
+        r.nacs().iter().for_each(|n| mark(&n.n, &n.map));
+    }
+    problem.goal.forbid.iter().for_each(|f| mark(&f.pattern, &f.map));
+    for d in derivations {
+        s.obs().filter(|&o| d.lhs().n_parts(o) > 0).for_each(|o| read[o.idx()] = true);
+    }
+    let mut out = vec![false; problem.rules.len()];
+    for r in &problem.rules {
+        out.extend(r.blocks().iter().map(|b| {
+            let br = b.rule();
+            let n = |x: &CSet, o: ObId| i64::from(x.n_parts(o));
+            let own = |x: &Rule, o: ObId| (n(x.rhs(), o) - n(x.glue(), o), n(x.lhs(), o) - n(x.glue(), o));
+            s.obs().all(|o| {
+                let ((made, gone), (base_made, base_gone)) = (own(br, o), own(r, o));
+                made == base_made && (gone == base_gone || !read[o.idx()])
+            })
+        }));
+    }
+    out
 }
 
 /// Per rule, the index in the view of its first block's rule ([`conditional_effects`]).
