@@ -1,5 +1,6 @@
 //! A schema as tables: one per object type with an integer key `_id`, the element's label and
-//! display name, a foreign key per morphism (`ON DELETE RESTRICT`, indexed), a typed column
+//! display name (both indexed: a step finds its bound elements by them), a foreign key per
+//! morphism (`ON DELETE RESTRICT`, indexed), a typed column
 //! per attribute, and a `UNIQUE` constraint per `unique` declaration; plus the world's
 //! metadata and event log. Every name is quoted, so SQL words and quotes are harmless.
 
@@ -135,6 +136,7 @@ pub fn create_statements(d: Dialect, s: &Schema) -> Vec<String> {
             cols.push(format!("UNIQUE ({})", legs.join(", ")));
         }
         out.push(format!("CREATE TABLE {t} ({})", cols.join(", ")));
+        later.push(format!("CREATE INDEX {} ON {t} ({})", quote(&format!("catplan_label_{}", o.idx())), quote(LABEL)));
     }
     out.extend(later);
     out

@@ -52,15 +52,16 @@ impl Diff {
     }
 }
 
-/// The rows that turn `before` (whose part `p` of `ob` has key `ids[ob][p]`) into `after`.
-pub fn diff(before: &CSet, ids: &[Vec<i64>], after: &CSet) -> Result<Diff, DbError> {
+/// The rows that turn `before` (whose part `p` of `ob` has key `ids[ob][p]`) into `after`;
+/// new rows of `ob` get keys from `next[ob]` on.
+pub fn diff(before: &CSet, ids: &[Vec<i64>], next: &[i64], after: &CSet) -> Result<Diff, DbError> {
     let s = before.schema().clone();
     let mut out = Diff::default();
     let mut new_ids: Vec<Vec<i64>> = Vec::with_capacity(s.n_obs());
     let mut kept_of: Vec<Vec<Option<Part>>> = Vec::with_capacity(s.n_obs());
     for o in s.obs() {
         let kept = pair_parts(before, after, o);
-        let mut next = ids[o.idx()].last().copied().unwrap_or(0) + 1;
+        let mut next = next[o.idx()];
         let mut used = vec![false; before.n_parts(o) as usize];
         let keys = kept
             .iter()

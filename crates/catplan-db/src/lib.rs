@@ -2,8 +2,9 @@
 //! a foreign key per morphism, a typed column per attribute), in SQLite by default or in
 //! PostgreSQL for a fleet, and DPO steps applied as transactions with an event log.
 //!
-//! The store never re-implements the engine: a step reads the world into a
-//! [`catplan_core::CSet`], lets the core find the match and rewrite, and writes the difference.
+//! The store never re-implements the engine: a step reads the rows it needs (or the whole
+//! world) into a [`catplan_core::CSet`], lets the core find the match and rewrite, and writes
+//! the difference.
 
 pub mod backend;
 pub mod check;
@@ -11,8 +12,11 @@ pub mod ddl;
 pub mod diff;
 pub mod error;
 pub mod execute;
+pub mod expand;
 pub mod explain;
+pub mod fetch;
 pub mod load;
+pub mod local;
 pub mod log;
 pub mod postgres;
 pub mod read;
@@ -30,5 +34,5 @@ pub use error::DbError;
 pub use execute::Executed;
 pub use log::LogEntry;
 pub use read::Snapshot;
-pub use step::{Applied, RuleSet, StepRequest};
+pub use step::{Applied, ReadMode, ReadScope, RuleSet, StepRequest};
 pub use world::{World, PAUSE_VAR};

@@ -42,7 +42,7 @@ fn load_in(db: &mut dyn Backend, ctx: &Ctx, x: &CSet) -> Result<Loaded, DbError>
     }
     let empty = CSet::new(s.clone());
     let ids: Vec<Vec<i64>> = s.obs().map(|_| Vec::new()).collect();
-    let d = diff(&empty, &ids, x)?;
+    let d = diff(&empty, &ids, &vec![1; s.n_obs()], x)?;
     write_diff(db, ctx.name, &s, &d)?;
     let sql = format!("UPDATE {META} SET creations = {}", db.placeholder(1));
     db.exec(&sql, &[SqlValue::Int(i64::from(x.creations()))])?;

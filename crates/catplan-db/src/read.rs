@@ -1,11 +1,13 @@
 //! Reading a world's rows back into a C-set: parts in key order, each with its label or
 //! display name, and the key of each part kept beside it so a step can write back what changed.
+//! The whole world ([`read`]) or the rows a step fetched ([`to_snapshot`], see `local.rs`).
 
 use crate::backend::{Backend, Kind, SqlValue};
-use crate::ddl::{kind_of, quote, ID, LABEL, META, NAME};
+use crate::ddl::{quote, ID, META};
 use crate::error::DbError;
+use crate::fetch::RowStore;
 use crate::world::Ctx;
-use catplan_core::{CSet, ObId, Part, Schema, Value};
+use catplan_core::{CSet, ObId, Part, Value};
 use std::sync::Arc;
 
 /// A world as read: the C-set, and the row key of every part.
@@ -15,6 +17,8 @@ pub struct Snapshot {
     pub state: CSet,
     /// `ids[ob][part]`: the row key (`_id`) of a part, increasing with the part.
     pub ids: Vec<Vec<i64>>,
+    /// `next_ids[ob]`: the first key past every row of the table (where new rows start).
+    pub next_ids: Vec<i64>,
 }
 
 impl Snapshot {
@@ -24,62 +28,49 @@ impl Snapshot {
     }
 }
 
-/// The `SELECT` of one object table: key, label, name, morphisms, attributes.
-pub(crate) fn select_sql(s: &Schema, o: ObId) -> (String, Vec<Kind>) {
-    let mut cols = vec![quote(ID), quote(LABEL), quote(NAME)];
-    let mut kinds = vec![Kind::Int, Kind::Text, Kind::Text];
-    for &h in s.homs_out(o) {
-        cols.push(quote(&s.hom(h).name));
-        kinds.push(Kind::Int);
-    }
-    for &a in s.attrs_of(o) {
-        cols.push(quote(&s.attr(a).name));
-        kinds.push(kind_of(s.attrtype(s.attr_codom(a)).ty));
-    }
-    (format!("SELECT {} FROM {} ORDER BY {}", cols.join(", "), quote(s.ob_name(o)), quote(ID)), kinds)
-}
-
 /// Reads the whole world (inside a transaction, the state as of its snapshot).
 pub fn read(db: &mut dyn Backend, ctx: &Ctx) -> Result<Snapshot, DbError> {
     let s = ctx.schema.clone();
-    let mut x = CSet::new(s.clone());
-    let mut ids: Vec<Vec<i64>> = vec![Vec::new(); s.n_obs()];
-    let mut targets: Vec<(ObId, Vec<Vec<i64>>)> = Vec::new();
+    let mut store = RowStore::new(&s);
     for o in s.obs() {
-        let (sql, kinds) = select_sql(&s, o);
-        let rows = db.query(&sql, &[], &kinds)?;
-        let homs = s.homs_out(o).len();
-        let mut keys = Vec::with_capacity(rows.len());
-        for row in &rows {
-            let id = row[0].as_int().unwrap_or_default();
+        store.all(db, &s, o)?;
+    }
+    let mut snap = to_snapshot(db, ctx, &store)?;
+    snap.next_ids = snap.ids.iter().map(|k| k.last().copied().unwrap_or(0) + 1).collect();
+    Ok(snap)
+}
+
+/// The fetched rows as a C-set (which they must close: every key a row points at fetched),
+/// with the world's creation counter and each table's next key as the database has them.
+pub fn to_snapshot(db: &mut dyn Backend, ctx: &Ctx, store: &RowStore) -> Result<Snapshot, DbError> {
+    let s = ctx.schema.clone();
+    let mut x = CSet::new(s.clone());
+    for o in s.obs() {
+        for (&id, row) in &store.rows[o.idx()] {
             let p = x.add_part(o);
-            match (&row[1], &row[2]) {
-                (SqlValue::Text(l), _) => x.set_label(o, p, Some(Arc::from(l.as_str()))),
-                (_, SqlValue::Text(n)) => x.set_name(o, p, n),
+            match (&row.label, &row.name) {
+                (Some(l), _) => x.set_label(o, p, Some(Arc::from(l.as_str()))),
+                (_, Some(n)) => x.set_name(o, p, n),
                 _ => x.set_name(o, p, &format!("{}{id}", s.ob_name(o))),
             }
             for (k, &a) in s.attrs_of(o).iter().enumerate() {
-                x.set_attr(p, a, value(&row[3 + homs + k]));
+                x.set_attr(p, a, value(&row.attrs[k]));
             }
-            ids[o.idx()].push(id);
-            keys.push(row[3..3 + homs].iter().map(|v| v.as_int().unwrap_or(-1)).collect());
         }
-        targets.push((o, keys));
     }
-    let snap_ids = ids;
-    for (o, keys) in targets {
-        for (p, row) in keys.iter().enumerate() {
+    let ids: Vec<Vec<i64>> = store.rows.iter().map(|t| t.keys().copied().collect()).collect();
+    for o in s.obs() {
+        for (p, (&id, row)) in store.rows[o.idx()].iter().enumerate() {
             for (k, &h) in s.homs_out(o).iter().enumerate() {
                 let c = s.hom(h).codom;
-                let q = snap_ids[c.idx()].binary_search(&row[k]).map_err(|_| DbError::InvalidWorld {
+                let q = ids[c.idx()].binary_search(&row.homs[k]).map_err(|_| DbError::InvalidWorld {
                     world: ctx.name.to_string(),
                     why: format!(
-                        "row {} of table `{}` points along `{}` at {} row {}, which does not exist",
-                        snap_ids[o.idx()][p],
+                        "row {id} of table `{}` points along `{}` at {} row {}, which does not exist",
                         s.ob_name(o),
                         s.hom(h).name,
                         s.ob_name(c),
-                        row[k]
+                        row.homs[k]
                     ),
                 })?;
                 x.set_subpart(p as Part, h, q as Part);
@@ -91,7 +82,19 @@ pub fn read(db: &mut dyn Backend, ctx: &Ctx) -> Result<Snapshot, DbError> {
     }
     let creations = db.query(&format!("SELECT creations FROM {META}"), &[], &[Kind::Int])?;
     x.set_creations(creations.first().and_then(|r| r[0].as_int()).unwrap_or(0).max(0) as u32);
-    Ok(Snapshot { state: x, ids: snap_ids })
+    Ok(Snapshot { state: x, ids, next_ids: Vec::new() })
+}
+
+/// The first free key of every table, as the database has them (one indexed query each).
+pub fn next_ids(db: &mut dyn Backend, ctx: &Ctx) -> Result<Vec<i64>, DbError> {
+    let s = ctx.schema;
+    let mut out = Vec::with_capacity(s.n_obs());
+    for o in s.obs() {
+        let sql = format!("SELECT coalesce(max({}), 0) + 1 FROM {}", quote(ID), quote(s.ob_name(o)));
+        let r = db.query(&sql, &[], &[Kind::Int])?;
+        out.push(r.first().and_then(|r| r[0].as_int()).unwrap_or(1));
+    }
+    Ok(out)
 }
 
 /// A column value as an attribute value.

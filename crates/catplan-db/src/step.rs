@@ -1,7 +1,9 @@
-//! One DPO step as one transaction: the world read inside it, the match found (or the given
-//! bindings checked) by the core's rule search, the rewrite done by the core, and only the
-//! difference written — deletes, inserts, changed values — with a log entry. If the match no
-//! longer holds, nothing is written and the error says which element or fact is gone.
+//! One DPO step as one transaction: the rows the step needs read inside it (`local.rs`; the
+//! whole world where that read cannot answer, or where the step fails on the rows read, so
+//! that a refusal always speaks for the whole world), the match found (or the given bindings
+//! checked) by the core's rule search, the rewrite done by the core, and only the difference
+//! written — deletes, inserts, changed values — with a log entry. If the match no longer holds,
+//! nothing is written and the error says which element or fact is gone.
 
 use crate::backend::{Backend, SqlValue};
 use crate::ddl::META;
@@ -9,7 +11,8 @@ use crate::diff::{diff, Diff};
 use crate::error::DbError;
 use crate::explain::missing_fact;
 use crate::log;
-use crate::read::read;
+use crate::local::read_local;
+use crate::read::{read, Snapshot};
 use crate::world::{Ctx, World};
 use crate::write::write_diff;
 use catplan_core::{CSet, Rule};
@@ -47,14 +50,39 @@ pub struct Applied {
     pub seq: i64,
     /// The rows it wrote.
     pub diff: Diff,
-    /// The world after it.
+    /// The rows the step read, after it: the whole world when it read the whole world.
     pub after: CSet,
+    /// How much of the world the step read.
+    pub read: ReadScope,
+}
+
+/// How much of the world a step read.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum ReadScope {
+    /// Only the rows it needs: how many.
+    Local(usize),
+    /// The whole world, and why.
+    Whole(String),
+}
+
+/// Which read a step starts from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ReadMode {
+    /// The rows the step needs, the whole world where they cannot answer (the default).
+    Local,
+    /// The whole world (the reference the local read is tested against).
+    Whole,
 }
 
 impl World {
     /// Applies one step in one transaction (see the module docs).
     pub fn apply(&mut self, rules: &RuleSet, req: &StepRequest) -> Result<Applied, DbError> {
-        self.write(|db, ctx| apply_in(db, ctx, rules, req))
+        self.apply_with(rules, req, ReadMode::Local)
+    }
+
+    /// [`World::apply`], starting from the given read.
+    pub fn apply_with(&mut self, rules: &RuleSet, req: &StepRequest, mode: ReadMode) -> Result<Applied, DbError> {
+        self.write(|db, ctx| apply_in(db, ctx, rules, req, mode))
     }
 }
 
@@ -70,23 +98,61 @@ pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet) -> Result<Problem, Db
     Ok(p)
 }
 
-fn apply_in(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRequest) -> Result<Applied, DbError> {
+fn apply_in(
+    db: &mut dyn Backend,
+    ctx: &Ctx,
+    rules: &RuleSet,
+    req: &StepRequest,
+    mode: ReadMode,
+) -> Result<Applied, DbError> {
     let mut t = Phases::start();
+    let mut why = "asked for".to_string();
+    if mode == ReadMode::Local {
+        match read_local(db, ctx, rules, req)? {
+            Ok(snap) => {
+                let n = snap.ids.iter().map(Vec::len).sum();
+                t.lap(&format!("local read ({n} rows)"));
+                match take_step(ctx, rules, req, snap, &mut t) {
+                    Ok(done) => return commit(db, ctx, done, ReadScope::Local(n), &mut t),
+                    Err(e) => why = format!("the step does not apply to the rows read: {e}"),
+                }
+            }
+            Err(w) => why = w,
+        }
+    }
     let snap = read(db, ctx)?;
-    t.lap("read");
+    t.lap(&format!("whole-world read ({why})"));
+    let done = take_step(ctx, rules, req, snap, &mut t)?;
+    commit(db, ctx, done, ReadScope::Whole(why), &mut t)
+}
+
+/// A step taken on a snapshot, not yet written.
+struct Taken {
+    step: PlanStep,
+    diff: Diff,
+    after: CSet,
+}
+
+/// Finds the match and rewrites on the snapshot; computes the rows to write.
+fn take_step(ctx: &Ctx, rules: &RuleSet, req: &StepRequest, snap: Snapshot, t: &mut Phases) -> Result<Taken, DbError> {
     let problem = problem_at(ctx, snap.state, rules)?;
     let mut rp = Replayer::new(&problem);
     let step = take(&mut rp, &problem, ctx, req)?;
     let after = rp.state().clone();
     t.lap("match+rewrite");
-    let d = diff(&problem.init, &snap.ids, &after)?;
+    let diff = diff(&problem.init, &snap.ids, &snap.next_ids, &after)?;
     t.lap("diff");
-    write_diff(db, ctx.name, ctx.schema, &d)?;
+    Ok(Taken { step, diff, after })
+}
+
+/// Writes a taken step's rows, the creation counter and the log entry.
+fn commit(db: &mut dyn Backend, ctx: &Ctx, done: Taken, read: ReadScope, t: &mut Phases) -> Result<Applied, DbError> {
+    write_diff(db, ctx.name, ctx.schema, &done.diff)?;
     let sql = format!("UPDATE {META} SET creations = {}", db.placeholder(1));
-    db.exec(&sql, &[SqlValue::Int(i64::from(after.creations()))])?;
-    let seq = log::append(db, ctx.schema, "step", Some(&step), &d)?;
+    db.exec(&sql, &[SqlValue::Int(i64::from(done.after.creations()))])?;
+    let seq = log::append(db, ctx.schema, "step", Some(&done.step), &done.diff)?;
     t.lap("write");
-    Ok(Applied { step, seq, diff: d, after })
+    Ok(Applied { step: done.step, seq, diff: done.diff, after: done.after, read })
 }
 
 /// The environment variable that makes a step print how long each phase took (stderr).

@@ -351,15 +351,28 @@ impl Problem {
 /// This is what lets a plan say `from=counter` for the `Thing` that `counter : Countertop`
 /// implies.
 pub fn name_implied_parts(x: &mut CSet) {
-    let s = x.schema().clone();
-    let naming: Vec<catplan_core::HomId> = s
-        .homs()
+    let naming: Vec<catplan_core::HomId> = naming_hom_candidates(x.schema())
+        .into_iter()
+        .filter(|&h| x.parts(x.schema().hom(h).codom).all(|y| x.incident(y, h).len() <= 1))
+        .collect();
+    name_implied_parts_along(x, &naming);
+}
+
+/// The morphisms that may name parts ([`name_implied_parts`]): each the only morphism from its
+/// domain to its codomain. One names parts in a state where it is also injective.
+pub fn naming_hom_candidates(s: &catplan_core::Schema) -> Vec<catplan_core::HomId> {
+    s.homs()
         .filter(|&h| {
             let hom = s.hom(h);
-            let only = s.homs_out(hom.dom).iter().filter(|&&g| s.hom(g).codom == hom.codom).count() == 1;
-            only && x.parts(hom.codom).all(|y| x.incident(y, h).len() <= 1)
+            s.homs_out(hom.dom).iter().filter(|&&g| s.hom(g).codom == hom.codom).count() == 1
         })
-        .collect();
+        .collect()
+}
+
+/// [`name_implied_parts`] along the given naming morphisms (a caller that sees only part of a
+/// state, such as a database step, decides which morphisms are injective in the whole).
+pub fn name_implied_parts_along(x: &mut CSet, naming: &[catplan_core::HomId]) {
+    let s = x.schema().clone();
     loop {
         let mut changed = false;
         for o in s.obs() {

@@ -1,0 +1,239 @@
+//! Reading only the rows a step needs, so a step costs what it touches and not the size of the
+//! world. From the elements the bindings name, the rule's left side is followed through the
+//! foreign keys in both directions by indexed queries (`expand.rs`), and so are its negative
+//! conditions and `forall` blocks; then the rows the gluing conditions look at: every row that
+//! points at a row the step may delete or merge (the dangling condition) and the rows that share
+//! a key with a row it adds (`unique`). The rows fetched are closed under foreign keys (a valid
+//! C-set) and under the morphisms that name implied elements, and named as the whole world
+//! would name them. Every match the whole world has then lies in these rows, in the same order,
+//! with the same gluing verdicts, so the step found here is the step the whole world gives.
+//!
+//! What this read cannot answer soundly returns the reason instead, and the step reads the
+//! whole world: a binding by position (`#Thing3`), an unknown rule, generator or element, a
+//! label that the naming gives here but that rows not read also carry.
+
+use crate::backend::{Backend, Kind};
+use crate::ddl::{quote, LABEL, NAME};
+use crate::error::DbError;
+use crate::expand::{along, expand, unknown, Cands};
+use crate::fetch::RowStore;
+use crate::read::{next_ids, to_snapshot, Snapshot};
+use crate::step::{RuleSet, StepRequest};
+use crate::world::Ctx;
+use catplan_core::{CSet, HomId, ObId, Rule, Schema};
+use catplan_plan::{name_implied_parts_along, naming_hom_candidates};
+
+/// The rows a step needs as a snapshot, or why they cannot be told apart from the whole world
+/// (the step then reads it whole).
+pub fn read_local(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRequest) -> Result<Result<Snapshot, String>, DbError> {
+    let s: &Schema = ctx.schema;
+    let rule_name = match req {
+        StepRequest::Bindings(st) => &st.rule,
+        StepRequest::Nth { rule, .. } => rule,
+    };
+    let Some(rule) = rules.rules.iter().find(|r| r.name == *rule_name) else {
+        return Ok(Err(format!("no rule named `{rule_name}`")));
+    };
+    let naming = naming_homs(db, s)?;
+    let mut store = RowStore::new(s);
+    let mut cands = unknown(rule.lhs());
+    if let StepRequest::Bindings(st) = req {
+        for (g, e) in &st.bindings.0 {
+            match bound_row(db, ctx, &mut store, &naming, rule, g, e)? {
+                Ok((o, p, id)) => cands[o.idx()][p as usize].get_or_insert_with(Vec::new).push(id),
+                Err(why) => return Ok(Err(why)),
+            }
+        }
+    }
+    for c in cands.iter_mut().flatten().flatten() {
+        c.sort_unstable();
+        c.dedup();
+    }
+    reach(db, s, &mut store, rule, cands)?;
+    close(db, s, &mut store, &naming)?;
+    let Ok(mut snap) = to_snapshot(db, ctx, &store) else {
+        return Ok(Err("the rows read do not form a valid state".into()));
+    };
+    let implied = name_all(&mut snap.state, &naming);
+    if let Some(label) = label_elsewhere(db, s, &mut store, &implied)? {
+        return Ok(Err(format!("label `{label}`, which names an element read, is also on rows not read")));
+    }
+    snap.next_ids = next_ids(db, ctx)?;
+    Ok(Ok(snap))
+}
+
+/// The morphisms that name implied elements in the whole world: the schema's candidates that
+/// no two rows share a value of (one indexed `GROUP BY` each).
+fn naming_homs(db: &mut dyn Backend, s: &Schema) -> Result<Vec<HomId>, DbError> {
+    let mut out = Vec::new();
+    for h in naming_hom_candidates(s) {
+        let (col, table) = (quote(&s.hom(h).name), quote(s.ob_name(s.hom(h).dom)));
+        let sql = format!("SELECT 1 FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1");
+        if db.query(&sql, &[], &[Kind::Int])?.is_empty() {
+            out.push(h);
+        }
+    }
+    Ok(out)
+}
+
+/// The row a binding `g=e` names, found as the whole world would find it: every row that may
+/// carry the name `e` (a stored label or name, or a label the naming passes on from a row
+/// labelled `e`) is fetched with what names it, and the first of its type named `e` is taken.
+fn bound_row(
+    db: &mut dyn Backend,
+    ctx: &Ctx,
+    store: &mut RowStore,
+    naming: &[HomId],
+    rule: &Rule,
+    g: &str,
+    e: &str,
+) -> Result<Result<(ObId, u32, i64), String>, DbError> {
+    let s: &Schema = ctx.schema;
+    if e.starts_with('#') {
+        return Ok(Err(format!("`{g}={e}` names an element by its position in the whole world")));
+    }
+    let Some((o, p)) = rule.lhs().find_label(g) else {
+        return Ok(Err(format!("rule `{}` has no generator `{g}`", rule.name)));
+    };
+    let name = [e.to_string()];
+    for t in s.obs() {
+        store.with_text(db, s, t, LABEL, &name)?;
+    }
+    store.with_text(db, s, o, NAME, &name)?;
+    close(db, s, store, naming)?;
+    let Ok(mut snap) = to_snapshot(db, ctx, store) else {
+        return Ok(Err("the rows read do not form a valid state".into()));
+    };
+    name_all(&mut snap.state, naming);
+    Ok(match snap.state.find_name(o, e) {
+        Some(q) => Ok((o, p, snap.ids[o.idx()][q as usize])),
+        None => Err(format!("no {} named `{e}` among the rows read", s.ob_name(o))),
+    })
+}
+
+/// Fetches the rows the rule's match, negative conditions, `forall` blocks and gluing
+/// conditions can reach from the candidates of its left side.
+fn reach(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, mut cands: Cands) -> Result<(), DbError> {
+    expand(db, s, store, rule.lhs(), &mut cands)?;
+    neighbourhood(db, s, store, rule, &cands)?;
+    for b in rule.blocks() {
+        let mut cb = along(b.embed_l(), rule.lhs(), &cands, b.rule().lhs());
+        expand(db, s, store, b.rule().lhs(), &mut cb)?;
+        neighbourhood(db, s, store, b.rule(), &cb)?;
+    }
+    Ok(())
+}
+
+/// The rows a rule's negative conditions and gluing conditions look at, given its left side's
+/// candidates: the extensions of each NAC; every row pointing at a candidate of a deleted or
+/// merged part; the rows sharing the legs of a key with a part the rule adds.
+fn neighbourhood(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, cands: &Cands) -> Result<(), DbError> {
+    for nac in rule.nacs() {
+        let mut cn = along(&nac.map, rule.lhs(), cands, &nac.n);
+        expand(db, s, store, &nac.n, &mut cn)?;
+    }
+    let l = rule.lhs();
+    for o in s.obs() {
+        for x in l.parts(o).filter(|&x| !rule.is_kept(o, x) || merged(rule, o, x)) {
+            let targets = cands[o.idx()][x as usize].clone().unwrap_or_default();
+            for &h in s.homs_in(o) {
+                store.preimages(db, s, h, &targets)?;
+            }
+        }
+    }
+    for (h, x) in key_legs(rule) {
+        let targets = cands[s.hom(h).codom.idx()][x as usize].clone().unwrap_or_default();
+        store.preimages(db, s, h, &targets)?;
+    }
+    Ok(())
+}
+
+/// Whether `L` part `x` is kept and merged with another kept part by the effect.
+fn merged(rule: &Rule, o: ObId, x: u32) -> bool {
+    let (k, r) = (rule.glue(), rule.r());
+    let Some(kx) = k.parts(o).find(|&kp| rule.l().at(o, kp) == x) else { return false };
+    k.parts(o).any(|kp| kp != kx && r.at(o, kp) == r.at(o, kx))
+}
+
+/// For each part the rule adds to a type with a key, one leg of the key that lands on a kept
+/// part: `(the leg, the L part it lands on)`. Rows sharing the key with the added part point
+/// along that leg at that part's image. (A key whose legs all land on added parts meets no
+/// existing row.)
+fn key_legs(rule: &Rule) -> Vec<(HomId, u32)> {
+    let (s, rhs, k) = (rule.lhs().schema(), rule.rhs(), rule.glue());
+    let mut out = Vec::new();
+    for u in s.uniques() {
+        let o = u.ob;
+        for y in rhs.parts(o).filter(|&y| !k.parts(o).any(|kp| rule.r().at(o, kp) == y)) {
+            let kept_leg = u.homs.iter().find_map(|&h| {
+                let (c, t) = (s.hom(h).codom, rhs.subpart(y, h));
+                k.parts(c).find(|&kp| rule.r().at(c, kp) == t).map(|kp| (h, rule.l().at(c, kp)))
+            });
+            out.extend(kept_leg);
+        }
+    }
+    out
+}
+
+/// Fetches what the fetched rows point at, and the rows that pass a name on to them (along a
+/// naming morphism, at most one each), until nothing is missing.
+fn close(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, naming: &[HomId]) -> Result<(), DbError> {
+    loop {
+        let before = store.len();
+        for o in s.obs() {
+            for (k, &h) in s.homs_out(o).iter().enumerate() {
+                let targets: Vec<i64> = store.rows[o.idx()].values().map(|r| r.homs[k]).collect();
+                store.by_key(db, s, s.hom(h).codom, &targets)?;
+            }
+        }
+        for &h in naming {
+            let targets: Vec<i64> = store.rows[s.hom(h).codom.idx()].keys().copied().collect();
+            store.preimages(db, s, h, &targets)?;
+        }
+        if store.len() == before {
+            return Ok(());
+        }
+    }
+}
+
+/// Names the implied elements along the whole world's naming morphisms, then labels every
+/// other element with its name (so the problem's own naming, which sees only these rows,
+/// changes nothing). Returns the labels the naming gave.
+fn name_all(x: &mut CSet, naming: &[HomId]) -> Vec<String> {
+    let s = x.schema().clone();
+    let had: Vec<Vec<bool>> = s.obs().map(|o| x.parts(o).map(|p| x.label(o, p).is_some()).collect()).collect();
+    name_implied_parts_along(x, naming);
+    let mut implied = Vec::new();
+    for o in s.obs() {
+        for p in x.parts(o) {
+            match x.label(o, p) {
+                Some(l) if !had[o.idx()][p as usize] => implied.push(l.to_string()),
+                Some(_) => {}
+                None => {
+                    let n = x.name(o, p).unwrap_or_default();
+                    x.set_label(o, p, Some(n.as_str().into()));
+                }
+            }
+        }
+    }
+    implied.sort();
+    implied.dedup();
+    implied
+}
+
+/// A label the naming gave that rows not fetched also carry (one indexed query per table):
+/// there the whole world might have withheld it (a label already taken), so this read cannot
+/// tell.
+fn label_elsewhere(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, labels: &[String]) -> Result<Option<String>, DbError> {
+    if labels.is_empty() {
+        return Ok(None);
+    }
+    for o in s.obs() {
+        let known: Vec<i64> = store.rows[o.idx()].keys().copied().collect();
+        let found = store.with_text(db, s, o, LABEL, labels)?;
+        if let Some(id) = found.iter().find(|id| known.binary_search(id).is_err()) {
+            return Ok(store.rows[o.idx()][id].label.clone());
+        }
+    }
+    Ok(None)
+}
