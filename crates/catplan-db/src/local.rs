@@ -59,6 +59,7 @@ pub fn read_local(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRe
         return Ok(Err(format!("label `{label}`, which names an element read, is also on rows not read")));
     }
     snap.next_ids = next_ids(db, ctx)?;
+    snap.named = true;
     Ok(Ok(snap))
 }
 
@@ -196,26 +197,16 @@ fn close(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, naming: &[HomId
     }
 }
 
-/// Names the implied elements along the whole world's naming morphisms, then labels every
-/// other element with its name (so the problem's own naming, which sees only these rows,
-/// changes nothing). Returns the labels the naming gave.
+/// Names the implied elements along the whole world's naming morphisms; returns the labels
+/// the naming gave.
 fn name_all(x: &mut CSet, naming: &[HomId]) -> Vec<String> {
     let s = x.schema().clone();
     let had: Vec<Vec<bool>> = s.obs().map(|o| x.parts(o).map(|p| x.label(o, p).is_some()).collect()).collect();
     name_implied_parts_along(x, naming);
-    let mut implied = Vec::new();
-    for o in s.obs() {
-        for p in x.parts(o) {
-            match x.label(o, p) {
-                Some(l) if !had[o.idx()][p as usize] => implied.push(l.to_string()),
-                Some(_) => {}
-                None => {
-                    let n = x.name(o, p).unwrap_or_default();
-                    x.set_label(o, p, Some(n.as_str().into()));
-                }
-            }
-        }
-    }
+    let mut implied: Vec<String> = s
+        .obs()
+        .flat_map(|o| x.parts(o).filter(|&p| !had[o.idx()][p as usize]).filter_map(|p| x.label(o, p).map(str::to_string)).collect::<Vec<_>>())
+        .collect();
     implied.sort();
     implied.dedup();
     implied

@@ -19,6 +19,9 @@ pub struct Snapshot {
     pub ids: Vec<Vec<i64>>,
     /// `next_ids[ob]`: the first key past every row of the table (where new rows start).
     pub next_ids: Vec<i64>,
+    /// Whether the implied elements are already named as the whole world names them (a
+    /// local read); otherwise the problem names them from this state.
+    pub named: bool,
 }
 
 impl Snapshot {
@@ -82,7 +85,7 @@ pub fn to_snapshot(db: &mut dyn Backend, ctx: &Ctx, store: &RowStore) -> Result<
     }
     let creations = db.query(&format!("SELECT creations FROM {META}"), &[], &[Kind::Int])?;
     x.set_creations(creations.first().and_then(|r| r[0].as_int()).unwrap_or(0).max(0) as u32);
-    Ok(Snapshot { state: x, ids, next_ids: Vec::new() })
+    Ok(Snapshot { state: x, ids, next_ids: Vec::new(), named: false })
 }
 
 /// The first free key of every table, as the database has them (one indexed query each).

@@ -87,11 +87,17 @@ impl World {
 }
 
 /// The planner's problem whose initial state is `state` (no goal): what the core's replay needs.
-pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet) -> Result<Problem, DbError> {
+/// With `named`, the state's implied elements are named already (see `local.rs`) and the
+/// problem keeps it as it is.
+pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet, named: bool) -> Result<Problem, DbError> {
     let invalid = |e: String| DbError::InvalidWorld { world: ctx.name.to_string(), why: e };
     let schema = ctx.schema.clone();
+    let given = named.then(|| state.clone());
     let mut p = Problem::new(schema.clone(), state, rules.rules.clone(), Goal::never(schema))
         .map_err(|e| invalid(e.to_string()))?;
+    if let Some(x) = given {
+        p.init = x;
+    }
     for (i, order) in rules.orders.iter().enumerate().filter(|(_, o)| !o.is_empty()) {
         p = p.with_generator_order(i, order.clone()).map_err(|e| DbError::Input(e.to_string()))?;
     }
@@ -135,7 +141,7 @@ struct Taken {
 
 /// Finds the match and rewrites on the snapshot; computes the rows to write.
 fn take_step(ctx: &Ctx, rules: &RuleSet, req: &StepRequest, snap: Snapshot, t: &mut Phases) -> Result<Taken, DbError> {
-    let problem = problem_at(ctx, snap.state, rules)?;
+    let problem = problem_at(ctx, snap.state, rules, snap.named)?;
     let mut rp = Replayer::new(&problem);
     let step = take(&mut rp, &problem, ctx, req)?;
     let after = rp.state().clone();

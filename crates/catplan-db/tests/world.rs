@@ -2,33 +2,18 @@
 //! read back, a step as a transaction that writes only its difference, refusals that write
 //! nothing, the log, and names that are SQL words or hold quotes.
 
-use catplan_core::CSet;
 use catplan_db::test_support::{fresh_sqlite, fresh_worlds};
-use catplan_db::{DbError, RuleSet, StepRequest, World};
+use catplan_db::{DbError, StepRequest, World};
 use catplan_lang::Loaded;
 use catplan_plan::{Bindings, PlanStep};
+use common::{load_text, rows, rules};
 use std::path::Path;
+
+mod common;
 
 fn kitchen() -> Loaded {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/kitchen/kitchen.cat");
     catplan_lang::load(path.to_str().unwrap()).unwrap()
-}
-
-fn load_text(name: &str, text: &str) -> Loaded {
-    let dir = std::env::temp_dir().join(format!("catplan-db-cat-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let path = dir.join(format!("{name}.cat"));
-    std::fs::write(&path, text).unwrap();
-    let loaded = catplan_lang::load(path.to_str().unwrap()).unwrap();
-    assert!(!catplan_lang::has_errors(&loaded.diagnostics), "{:?}", loaded.diagnostics);
-    loaded
-}
-
-fn rules(l: &Loaded) -> RuleSet {
-    RuleSet {
-        rules: l.module.rules.iter().map(|r| r.rule.clone()).collect(),
-        orders: l.module.rules.iter().map(|r| r.generator_order()).collect(),
-    }
 }
 
 fn step(rule: &str, b: &[(&str, &str)]) -> PlanStep {
@@ -37,27 +22,6 @@ fn step(rule: &str, b: &[(&str, &str)]) -> PlanStep {
         bindings: Bindings(b.iter().map(|(g, e)| (g.to_string(), e.to_string())).collect()),
         shown: Vec::new(),
     }
-}
-
-/// Every element of a state as `Type name: field=value ...`, sorted: equal for equal worlds.
-fn rows(x: &CSet) -> Vec<String> {
-    let s = x.schema();
-    let mut out = Vec::new();
-    for o in s.obs() {
-        for p in x.parts(o) {
-            let mut line = format!("{} {}:", s.ob_name(o), x.name(o, p).unwrap_or_default());
-            for &h in s.homs_out(o) {
-                let c = s.hom(h).codom;
-                line.push_str(&format!(" {}={}", s.hom(h).name, x.name(c, x.subpart(p, h)).unwrap_or_default()));
-            }
-            for &a in s.attrs_of(o) {
-                line.push_str(&format!(" {}={}", s.attr(a).name, x.attr(p, a)));
-            }
-            out.push(line);
-        }
-    }
-    out.sort();
-    out
 }
 
 fn kitchen_world(target: &str, l: &Loaded) -> World {
