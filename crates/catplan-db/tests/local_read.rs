@@ -49,6 +49,14 @@ rule drop_item : W {
   forall { delete { g : Tag { tag_of = i } } }
 }
 
+rule tag_box : W {
+  keep { b : Box }
+  forall {
+    keep { i : Item { item_of = b } }
+    add  { g : Tag { tag_of = i } }
+  }
+}
+
 rule heavier : W {
   keep  { i : Item { weight = ?w } }
   where ?w < 3
@@ -135,16 +143,30 @@ fn instance(rng: &mut Rng) -> String {
 /// Rows written outside catplan, the same in every world: things with no name or with a
 /// label the planner would give another element, and now and then a second box on a thing.
 fn perception(rng: &mut Rng) -> Vec<String> {
+    let next = |t: &str| format!("(SELECT coalesce(max(\"_id\"), 0) + 1 FROM \"{t}\")");
     let mut sql = Vec::new();
     for k in 0..rng.below(3) {
-        let label = ["NULL", "'b0'", "'b1'", "'t0'", "'i0'"][rng.below(5)];
+        let label = ["NULL", "'b0'", "'pb'", "'t0'", "'i0'"][rng.below(5)];
         let name = if rng.chance(50) { "NULL".to_string() } else { format!("'seen {k}'") };
         sql.push(format!(
-            "INSERT INTO \"Thing\" (\"_id\", \"_label\", \"_name\", \"name\") SELECT coalesce(max(\"_id\"), 0) + 1, {label}, {name}, 'seen' FROM \"Thing\""
+            "INSERT INTO \"Thing\" (\"_id\", \"_label\", \"_name\", \"name\") VALUES ({}, {label}, {name}, 'seen')",
+            next("Thing")
         ));
     }
-    if rng.chance(30) {
-        sql.push("INSERT INTO \"Box\" (\"_id\", \"_label\", \"_name\", \"box_is\") SELECT (SELECT coalesce(max(\"_id\"), 0) + 1 FROM \"Box\"), NULL, NULL, min(\"_id\") FROM \"Thing\"".into());
+    // A box on the newest thing (which then may take the box's label), or a second box on
+    // the oldest (so that `box_is` names nothing).
+    for (chance, label, which) in [(50, ["NULL", "'pb'", "'b1'"][rng.below(3)], "max"), (30, "NULL", "min")] {
+        if rng.chance(chance) {
+            sql.push(format!(
+                "INSERT INTO \"Box\" (\"_id\", \"_label\", \"_name\", \"box_is\") VALUES ({}, {label}, NULL, (SELECT {which}(\"_id\") FROM \"Thing\"))",
+                next("Box")
+            ));
+        }
+    }
+    if rng.chance(50) {
+        sql.push(
+            "INSERT INTO \"On\" (\"_id\", \"_label\", \"_name\", \"above\", \"below\") SELECT (SELECT coalesce(max(\"_id\"), 0) + 1 FROM \"On\"), NULL, NULL, min(\"_id\"), max(\"_id\") FROM \"Thing\" HAVING count(*) > 1 AND NOT EXISTS (SELECT 1 FROM \"On\" WHERE \"above\" = (SELECT min(\"_id\") FROM \"Thing\") AND \"below\" = (SELECT max(\"_id\") FROM \"Thing\"))".into(),
+        );
     }
     sql
 }
@@ -207,7 +229,7 @@ fn case(seed: u64, local: &str, whole: &str) -> Result<usize, TestCaseError> {
     let x = &x;
     let mut names: Vec<String> =
         x.schema().obs().flat_map(|o| x.parts(o).filter_map(move |p| x.name(o, p))).collect();
-    names.extend(["nosuch".to_string(), "#Thing1".to_string(), "b0".into(), "i1".into()]);
+    names.extend(["nosuch", "#Thing1", "b0", "i1", "pb"].map(String::from));
     let mut locally = 0;
     for _ in 0..8 {
         let req = request(&mut rng, &rs, &names);
@@ -241,6 +263,30 @@ proptest! {
     }
 }
 
+/// A thing reached by the step that a box's label would name, while a row the step does not
+/// reach carries that label already: the whole world withholds the name, so the step reads it
+/// whole (and prints `from=Thing3`, not `from=pb`).
+#[test]
+fn a_name_taken_by_a_row_not_read_sends_the_step_to_the_whole_world() {
+    let text = format!("{SCHEMA}\ninstance start : W {{\n  t0, t1 : Thing\n  t0.name = \"a\"\n  t1.name = \"b\"\n}}\n");
+    let l = load_text("taken_elsewhere", &text);
+    let rs = rules(&l);
+    let sql = [
+        "INSERT INTO \"Thing\" VALUES (3, NULL, NULL, 'x')",
+        "INSERT INTO \"Thing\" VALUES (4, 'pb', NULL, 'y')",
+        "INSERT INTO \"Box\" VALUES (1, 'pb', NULL, 3)",
+        "INSERT INTO \"On\" VALUES (1, NULL, NULL, 1, 3)",
+    ]
+    .map(String::from);
+    let (mut a, mut b) = (world(&fresh_sqlite("taken_a"), &l, &sql), world(&fresh_sqlite("taken_b"), &l, &sql));
+    let st = PlanStep { rule: "move".into(), bindings: Bindings(vec![("x".into(), "t0".into()), ("to".into(), "t1".into())]), shown: Vec::new() };
+    let req = StepRequest::Bindings(st);
+    let (ra, rb) = (a.apply_with(&rs, &req, ReadMode::Local).unwrap(), b.apply_with(&rs, &req, ReadMode::Whole).unwrap());
+    assert_eq!(ra.step.to_string(), "move(x=t0, from=Thing3, to=t1)");
+    assert_eq!(ra.step.to_string(), rb.step.to_string());
+    assert!(matches!(&ra.read, ReadScope::Whole(why) if why.contains("`pb`")), "{:?}", ra.read);
+}
+
 /// The property is not vacuous: most committed steps of a fixed run read locally.
 #[test]
 fn most_steps_read_locally() {
@@ -250,5 +296,6 @@ fn most_steps_read_locally() {
         local += n;
         steps += 1;
     }
+    eprintln!("{local} local steps in {steps} cases");
     assert!(local >= steps, "{local} local steps in {steps} cases");
 }
