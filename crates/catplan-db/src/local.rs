@@ -69,7 +69,7 @@ fn naming_homs(db: &mut dyn Backend, s: &Schema) -> Result<Vec<HomId>, DbError> 
     let mut out = Vec::new();
     for h in naming_hom_candidates(s) {
         let (col, table) = (quote(&s.hom(h).name), quote(s.ob_name(s.hom(h).dom)));
-        let sql = format!("SELECT 1 FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1");
+        let sql = format!("SELECT {col} FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1");
         if db.query(&sql, &[], &[Kind::Int])?.is_empty() {
             out.push(h);
         }
