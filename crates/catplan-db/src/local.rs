@@ -3,7 +3,8 @@
 //! foreign keys in both directions by indexed queries (`expand.rs`), and so are its negative
 //! conditions and `forall` blocks; then the rows the gluing conditions look at: every row that
 //! points at a row the step may delete or merge (the dangling condition) and the rows that share
-//! a key with a row it adds (`unique`). The rows fetched are closed under foreign keys (a valid
+//! a key with a row it adds (`unique`), and the rows whose path equations pass through a row it
+//! keeps (so the equations can be checked after the step). The rows fetched are closed under foreign keys (a valid
 //! C-set) and under the morphisms that name implied elements, and named as the whole world
 //! would name them. Every match the whole world has then lies in these rows, in the same order,
 //! with the same gluing verdicts, so the step found here is the step the whole world gives.
@@ -117,10 +118,34 @@ fn bound_row(
 fn reach(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, mut cands: Cands) -> Result<(), DbError> {
     expand(db, s, store, rule.lhs(), &mut cands)?;
     neighbourhood(db, s, store, rule, &cands)?;
+    equation_rows(db, s, store, rule, &cands)?;
     for b in rule.blocks() {
         let mut cb = along(b.embed_l(), rule.lhs(), &cands, b.rule().lhs());
         expand(db, s, store, b.rule().lhs(), &mut cb)?;
         neighbourhood(db, s, store, b.rule(), &cb)?;
+        equation_rows(db, s, store, b.rule(), &cb)?;
+    }
+    Ok(())
+}
+
+/// The rows whose path equations pass through a row the step keeps (and so may change: an
+/// attribute set, a merge): each equation's paths walked backwards from the kept parts'
+/// candidates, one indexed query a step of the path. With them read, checking the equations
+/// on the rows read after the step checks every row the step can affect.
+fn equation_rows(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, cands: &Cands) -> Result<(), DbError> {
+    let l = rule.lhs();
+    for eq in s.equations() {
+        for path in [&eq.lhs, &eq.rhs] {
+            for (j, &h) in path.homs.iter().enumerate() {
+                let t = s.hom(h).codom;
+                for x in l.parts(t).filter(|&x| rule.is_kept(t, x)) {
+                    let mut targets = cands[t.idx()][x as usize].clone().unwrap_or_default();
+                    for &g in path.homs[..=j].iter().rev() {
+                        targets = store.preimages(db, s, g, &targets)?;
+                    }
+                }
+            }
+        }
     }
     Ok(())
 }

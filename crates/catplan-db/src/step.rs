@@ -3,7 +3,8 @@
 //! that a refusal always speaks for the whole world), the match found (or the given bindings
 //! checked) by the core's rule search, the rewrite done by the core, and only the difference
 //! written — deletes, inserts, changed values — with a log entry. If the match no longer holds,
-//! nothing is written and the error says which element or fact is gone.
+//! nothing is written and the error says which element or fact is gone; a result that would
+//! break one of the schema's path equations is refused the same way.
 
 use crate::backend::{Backend, SqlValue};
 use crate::ddl::META;
@@ -145,6 +146,13 @@ fn take_step(ctx: &Ctx, rules: &RuleSet, req: &StepRequest, snap: Snapshot, t: &
     let mut rp = Replayer::new(&problem);
     let step = take(&mut rp, &problem, ctx, req)?;
     let after = rp.state().clone();
+    if !ctx.schema.equations().is_empty() {
+        after.validate().map_err(|e| DbError::NotApplicable {
+            world: ctx.name.to_string(),
+            step: step.to_string(),
+            why: format!("the step would break the schema's equations: {e}"),
+        })?;
+    }
     t.lap("match+rewrite");
     let diff = diff(&problem.init, &snap.ids, &snap.next_ids, &after)?;
     t.lap("diff");
