@@ -82,26 +82,31 @@ impl RowStore {
         Ok(self.rows[d.idx()].iter().filter(|(_, r)| wanted.contains(&r.homs[k])).map(|(&id, _)| id).collect())
     }
 
-    /// Fetches the rows of `o` whose text column `column` (`_label` or `_name`) is one of
-    /// `values`; returns their keys.
-    pub fn with_text(
-        &mut self,
+    /// The rows (table, key) whose text column (`_label` or `_name`) is one of `values`, over
+    /// the given tables and columns, in one statement per chunk of values (nothing fetched).
+    pub fn keys_with_text(
         db: &mut dyn Backend,
         s: &Schema,
-        o: ObId,
-        column: &str,
+        where_: &[(ObId, &str)],
         values: &[String],
-    ) -> Result<Vec<i64>, DbError> {
-        let mut keys = Vec::new();
-        let (sql, kinds) = select_sql(s, o);
+    ) -> Result<Vec<(ObId, i64)>, DbError> {
+        let mut out = Vec::new();
         for part in values.chunks(CHUNK) {
             let ph: Vec<String> = (1..=part.len()).map(|i| db.placeholder(i)).collect();
-            let sql = format!("{sql} WHERE {} IN ({})", quote(column), ph.join(", "));
+            let branches: Vec<String> = where_
+                .iter()
+                .map(|(o, col)| {
+                    let (t, c) = (quote(s.ob_name(*o)), quote(col));
+                    format!("SELECT CAST({} AS BIGINT), {} FROM {t} WHERE {c} IN ({})", o.idx(), quote(ID), ph.join(", "))
+                })
+                .collect();
             let params: Vec<SqlValue> = part.iter().map(|v| SqlValue::Text(v.clone())).collect();
-            let rows = db.query(&sql, &params, &kinds)?;
-            keys.extend(self.keep(s, o, &rows));
+            for r in db.query(&branches.join(" UNION ALL "), &params, &[Kind::Int, Kind::Int])? {
+                let (t, k) = (r[0].as_int().unwrap_or_default(), r[1].as_int().unwrap_or_default());
+                out.extend(s.obs().find(|o| o.idx() as i64 == t).map(|o| (o, k)));
+            }
         }
-        Ok(keys)
+        Ok(out)
     }
 
     /// Fetches the rows of `o` whose integer column `column` is one of `values`.

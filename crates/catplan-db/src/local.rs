@@ -18,7 +18,7 @@ use crate::ddl::{quote, LABEL, NAME};
 use crate::error::DbError;
 use crate::expand::{along, expand, unknown, Cands};
 use crate::fetch::RowStore;
-use crate::read::{next_ids, to_snapshot, Snapshot};
+use crate::read::{next_ids, set_creations, to_snapshot, Snapshot};
 use crate::step::{RuleSet, StepRequest};
 use crate::world::Ctx;
 use catplan_core::{CSet, HomId, ObId, Rule, Schema};
@@ -52,12 +52,13 @@ pub fn read_local(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRe
     }
     reach(db, s, &mut store, rule, cands)?;
     close(db, s, &mut store, &naming)?;
-    let Ok(mut snap) = to_snapshot(db, ctx, &store) else {
+    let Ok(mut snap) = to_snapshot(ctx, &store) else {
         return Ok(Err("the rows read do not form a valid state".into()));
     };
+    set_creations(db, &mut snap.state)?;
     let implied = name_all(&mut snap.state, &naming);
-    if let Some(label) = label_elsewhere(db, s, &mut store, &implied)? {
-        return Ok(Err(format!("label `{label}`, which names an element read, is also on rows not read")));
+    if let Some(row) = label_elsewhere(db, s, &store, &implied)? {
+        return Ok(Err(format!("{row}, not read, carries a label the naming gives an element read")));
     }
     snap.next_ids = next_ids(db, ctx)?;
     snap.named = true;
@@ -65,17 +66,22 @@ pub fn read_local(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRe
 }
 
 /// The morphisms that name implied elements in the whole world: the schema's candidates that
-/// no two rows share a value of (one indexed `GROUP BY` each).
+/// no two rows share a value of (one statement, an indexed `GROUP BY` per candidate).
 fn naming_homs(db: &mut dyn Backend, s: &Schema) -> Result<Vec<HomId>, DbError> {
-    let mut out = Vec::new();
-    for h in naming_hom_candidates(s) {
-        let (col, table) = (quote(&s.hom(h).name), quote(s.ob_name(s.hom(h).dom)));
-        let sql = format!("SELECT {col} FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1");
-        if db.query(&sql, &[], &[Kind::Int])?.is_empty() {
-            out.push(h);
-        }
+    let cands = naming_hom_candidates(s);
+    if cands.is_empty() {
+        return Ok(cands);
     }
-    Ok(out)
+    let shared: Vec<String> = cands
+        .iter()
+        .map(|&h| {
+            let (col, table) = (quote(&s.hom(h).name), quote(s.ob_name(s.hom(h).dom)));
+            format!("(SELECT count(*) FROM (SELECT {col} FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1) AS d)")
+        })
+        .collect();
+    let r = db.query(&format!("SELECT {}", shared.join(", ")), &[], &vec![Kind::Int; cands.len()])?;
+    let row = r.first().cloned().unwrap_or_default();
+    Ok(cands.into_iter().enumerate().filter(|(i, _)| row.get(*i).and_then(|v| v.as_int()) == Some(0)).map(|(_, h)| h).collect())
 }
 
 /// The row a binding `g=e` names, found as the whole world would find it: every row that may
@@ -97,13 +103,13 @@ fn bound_row(
     let Some((o, p)) = rule.lhs().find_label(g) else {
         return Ok(Err(format!("rule `{}` has no generator `{g}`", rule.name)));
     };
-    let name = [e.to_string()];
-    for t in s.obs() {
-        store.with_text(db, s, t, LABEL, &name)?;
+    let mut columns: Vec<(ObId, &str)> = s.obs().map(|t| (t, LABEL)).collect();
+    columns.push((o, NAME));
+    for (t, k) in RowStore::keys_with_text(db, s, &columns, &[e.to_string()])? {
+        store.by_key(db, s, t, &[k])?;
     }
-    store.with_text(db, s, o, NAME, &name)?;
     close(db, s, store, naming)?;
-    let Ok(mut snap) = to_snapshot(db, ctx, store) else {
+    let Ok(mut snap) = to_snapshot(ctx, store) else {
         return Ok(Err("the rows read do not form a valid state".into()));
     };
     name_all(&mut snap.state, naming);
@@ -237,19 +243,14 @@ fn name_all(x: &mut CSet, naming: &[HomId]) -> Vec<String> {
     implied
 }
 
-/// A label the naming gave that rows not fetched also carry (one indexed query per table):
-/// there the whole world might have withheld it (a label already taken), so this read cannot
-/// tell.
-fn label_elsewhere(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, labels: &[String]) -> Result<Option<String>, DbError> {
+/// A row not fetched that carries a label the naming gave (one statement over every table's
+/// label index): there the whole world might have withheld the label (already taken), so
+/// this read cannot tell.
+fn label_elsewhere(db: &mut dyn Backend, s: &Schema, store: &RowStore, labels: &[String]) -> Result<Option<String>, DbError> {
     if labels.is_empty() {
         return Ok(None);
     }
-    for o in s.obs() {
-        let known: Vec<i64> = store.rows[o.idx()].keys().copied().collect();
-        let found = store.with_text(db, s, o, LABEL, labels)?;
-        if let Some(id) = found.iter().find(|id| known.binary_search(id).is_err()) {
-            return Ok(store.rows[o.idx()][id].label.clone());
-        }
-    }
-    Ok(None)
+    let columns: Vec<(ObId, &str)> = s.obs().map(|t| (t, LABEL)).collect();
+    let found = RowStore::keys_with_text(db, s, &columns, labels)?;
+    Ok(found.into_iter().find(|(o, k)| !store.rows[o.idx()].contains_key(k)).map(|(o, k)| format!("{} row {k}", s.ob_name(o))))
 }

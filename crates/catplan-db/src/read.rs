@@ -38,14 +38,14 @@ pub fn read(db: &mut dyn Backend, ctx: &Ctx) -> Result<Snapshot, DbError> {
     for o in s.obs() {
         store.all(db, &s, o)?;
     }
-    let mut snap = to_snapshot(db, ctx, &store)?;
+    let mut snap = to_snapshot(ctx, &store)?;
+    set_creations(db, &mut snap.state)?;
     snap.next_ids = snap.ids.iter().map(|k| k.last().copied().unwrap_or(0) + 1).collect();
     Ok(snap)
 }
 
-/// The fetched rows as a C-set (which they must close: every key a row points at fetched),
-/// with the world's creation counter and each table's next key as the database has them.
-pub fn to_snapshot(db: &mut dyn Backend, ctx: &Ctx, store: &RowStore) -> Result<Snapshot, DbError> {
+/// The fetched rows as a C-set (which they must close: every key a row points at fetched).
+pub fn to_snapshot(ctx: &Ctx, store: &RowStore) -> Result<Snapshot, DbError> {
     let s = ctx.schema.clone();
     let mut x = CSet::new(s.clone());
     for o in s.obs() {
@@ -83,21 +83,26 @@ pub fn to_snapshot(db: &mut dyn Backend, ctx: &Ctx, store: &RowStore) -> Result<
     for t in s.attrtypes() {
         x.set_n_vars(t, 0);
     }
-    let creations = db.query(&format!("SELECT creations FROM {META}"), &[], &[Kind::Int])?;
-    x.set_creations(creations.first().and_then(|r| r[0].as_int()).unwrap_or(0).max(0) as u32);
     Ok(Snapshot { state: x, ids, next_ids: Vec::new(), named: false })
 }
 
-/// The first free key of every table, as the database has them (one indexed query each).
+/// The world's creation counter (which names what steps create), set on a state.
+pub fn set_creations(db: &mut dyn Backend, x: &mut CSet) -> Result<(), DbError> {
+    let creations = db.query(&format!("SELECT creations FROM {META}"), &[], &[Kind::Int])?;
+    x.set_creations(creations.first().and_then(|r| r[0].as_int()).unwrap_or(0).max(0) as u32);
+    Ok(())
+}
+
+/// The first free key of every table, as the database has them (one statement, an indexed
+/// `max` per table).
 pub fn next_ids(db: &mut dyn Backend, ctx: &Ctx) -> Result<Vec<i64>, DbError> {
     let s = ctx.schema;
-    let mut out = Vec::with_capacity(s.n_obs());
-    for o in s.obs() {
-        let sql = format!("SELECT coalesce(max({}), 0) + 1 FROM {}", quote(ID), quote(s.ob_name(o)));
-        let r = db.query(&sql, &[], &[Kind::Int])?;
-        out.push(r.first().and_then(|r| r[0].as_int()).unwrap_or(1));
-    }
-    Ok(out)
+    let cols: Vec<String> = s
+        .obs()
+        .map(|o| format!("(SELECT coalesce(max({}), 0) + 1 FROM {})", quote(ID), quote(s.ob_name(o))))
+        .collect();
+    let r = db.query(&format!("SELECT {}", cols.join(", ")), &[], &vec![Kind::Int; s.n_obs()])?;
+    Ok(s.obs().map(|o| r.first().and_then(|r| r[o.idx()].as_int()).unwrap_or(1)).collect())
 }
 
 /// A column value as an attribute value.

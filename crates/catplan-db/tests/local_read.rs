@@ -284,7 +284,7 @@ fn a_name_taken_by_a_row_not_read_sends_the_step_to_the_whole_world() {
     let (ra, rb) = (a.apply_with(&rs, &req, ReadMode::Local).unwrap(), b.apply_with(&rs, &req, ReadMode::Whole).unwrap());
     assert_eq!(ra.step.to_string(), "move(x=t0, from=Thing3, to=t1)");
     assert_eq!(ra.step.to_string(), rb.step.to_string());
-    assert!(matches!(&ra.read, ReadScope::Whole(why) if why.contains("`pb`")), "{:?}", ra.read);
+    assert!(matches!(&ra.read, ReadScope::Whole(why) if why.contains("Thing row 4")), "{:?}", ra.read);
 }
 
 /// The property is not vacuous: most committed steps of a fixed run read locally.
