@@ -1,20 +1,18 @@
-//! The PostgreSQL backend (a fleet's shared world): the synchronous client, statements
-//! prepared once per connection, writes in `SERIALIZABLE` transactions that first lock the
+//! The PostgreSQL backend (a fleet's shared world): the synchronous client, statements sent
+//! with their parameters' types (one round trip each, no prepare), writes in `SERIALIZABLE` transactions that first lock the
 //! world's metadata row, so catplan's writers queue and any other writer that races one is
 //! caught by the server (SQLSTATE 40001) and the step is retried from the read.
 
 use crate::backend::{display_target, Backend, Dialect, Kind, SqlValue};
 use crate::error::DbError;
 use crate::sqlite::first_line;
-use postgres::types::ToSql;
-use postgres::{Client, NoTls, Statement};
-use std::collections::HashMap;
+use postgres::types::{ToSql, Type};
+use postgres::{Client, NoTls};
 
 /// A connection to a PostgreSQL world.
 pub struct Postgres {
     client: Client,
     world: String,
-    prepared: HashMap<String, Statement>,
 }
 
 impl Postgres {
@@ -26,18 +24,9 @@ impl Postgres {
             message: format!("cannot connect: {e}"),
             retry: false,
         })?;
-        let mut p = Postgres { client, world, prepared: HashMap::new() };
+        let mut p = Postgres { client, world };
         p.batch("SET client_min_messages = WARNING")?;
         Ok(p)
-    }
-
-    fn statement(&mut self, sql: &str) -> Result<Statement, DbError> {
-        if let Some(s) = self.prepared.get(sql) {
-            return Ok(s.clone());
-        }
-        let s = self.client.prepare(sql).map_err(|e| pg_error(&self.world, sql, &e))?;
-        self.prepared.insert(sql.to_string(), s.clone());
-        Ok(s)
     }
 }
 
@@ -67,17 +56,18 @@ impl ToSql for Null {
     postgres::types::to_sql_checked!();
 }
 
-/// Boxes parameters for the client, typed as the statement expects.
-fn params(values: &[SqlValue]) -> Vec<Box<dyn ToSql + Sync>> {
+/// Boxes parameters for the client, each with its type (NULL only ever fills a text column:
+/// a row's label or name).
+fn params(values: &[SqlValue]) -> Vec<(Box<dyn ToSql + Sync>, Type)> {
     values
         .iter()
-        .map(|v| -> Box<dyn ToSql + Sync> {
+        .map(|v| -> (Box<dyn ToSql + Sync>, Type) {
             match v {
-                SqlValue::Null => Box::new(Null),
-                SqlValue::Int(i) => Box::new(*i),
-                SqlValue::Float(f) => Box::new(*f),
-                SqlValue::Text(s) => Box::new(s.clone()),
-                SqlValue::Bool(b) => Box::new(*b),
+                SqlValue::Null => (Box::new(Null), Type::TEXT),
+                SqlValue::Int(i) => (Box::new(*i), Type::INT8),
+                SqlValue::Float(f) => (Box::new(*f), Type::FLOAT8),
+                SqlValue::Text(s) => (Box::new(s.clone()), Type::TEXT),
+                SqlValue::Bool(b) => (Box::new(*b), Type::BOOL),
             }
         })
         .collect()
@@ -100,16 +90,14 @@ impl Backend for Postgres {
         self.client.batch_execute(sql).map_err(|e| pg_error(&self.world, sql, &e))
     }
     fn exec(&mut self, sql: &str, values: &[SqlValue]) -> Result<u64, DbError> {
-        let st = self.statement(sql)?;
         let boxed = params(values);
-        let refs: Vec<&(dyn ToSql + Sync)> = boxed.iter().map(|b| b.as_ref()).collect();
-        self.client.execute(&st, &refs).map_err(|e| pg_error(&self.world, sql, &e))
+        let typed: Vec<(&(dyn ToSql + Sync), Type)> = boxed.iter().map(|(b, t)| (b.as_ref(), t.clone())).collect();
+        self.client.execute_typed(sql, &typed).map_err(|e| pg_error(&self.world, sql, &e))
     }
     fn query(&mut self, sql: &str, values: &[SqlValue], kinds: &[Kind]) -> Result<Vec<Vec<SqlValue>>, DbError> {
-        let st = self.statement(sql)?;
         let boxed = params(values);
-        let refs: Vec<&(dyn ToSql + Sync)> = boxed.iter().map(|b| b.as_ref()).collect();
-        let rows = self.client.query(&st, &refs).map_err(|e| pg_error(&self.world, sql, &e))?;
+        let typed: Vec<(&(dyn ToSql + Sync), Type)> = boxed.iter().map(|(b, t)| (b.as_ref(), t.clone())).collect();
+        let rows = self.client.query_typed(sql, &typed).map_err(|e| pg_error(&self.world, sql, &e))?;
         rows.iter()
             .map(|row| kinds.iter().enumerate().map(|(i, &k)| cell(row, i, k)).collect::<Result<Vec<_>, _>>())
             .collect::<Result<Vec<_>, _>>()
