@@ -5,9 +5,9 @@
 //! (an unbound component) takes every row of its table. Every homomorphism of the pattern into
 //! the world that extends the known parts lands in the candidates, and their rows are fetched.
 
+use crate::backend::Backend;
 use crate::error::DbError;
 use crate::fetch::RowStore;
-use crate::backend::Backend;
 use catplan_core::{CSet, HomId, Morphism, ObId, Part, Schema};
 
 /// Candidate rows per pattern part (`cands[ob][part]`, keys in increasing order), `None`
@@ -90,7 +90,7 @@ fn smallest_preimage(s: &Schema, p: &CSet, c: &Cands) -> Option<(ObId, Part, Hom
             for &h in s.homs_out(o) {
                 let t = p.subpart(x, h);
                 if let Some(k) = &c[s.hom(h).codom.idx()][t as usize] {
-                    if best.as_ref().map_or(true, |(n, _)| k.len() < *n) {
+                    if best.as_ref().is_none_or(|(n, _)| k.len() < *n) {
                         best = Some((k.len(), (o, x, h, t)));
                     }
                 }

@@ -70,7 +70,13 @@ impl RowStore {
     }
 
     /// The keys of the rows of `h`'s domain that point along `h` at one of `targets`.
-    pub fn preimages(&mut self, db: &mut dyn Backend, s: &Schema, h: HomId, targets: &[i64]) -> Result<Vec<i64>, DbError> {
+    pub fn preimages(
+        &mut self,
+        db: &mut dyn Backend,
+        s: &Schema,
+        h: HomId,
+        targets: &[i64],
+    ) -> Result<Vec<i64>, DbError> {
         let d = s.hom(h).dom;
         let new: Vec<i64> = targets.iter().copied().filter(|&t| !self.asked.contains(&(h, t))).collect();
         if !self.whole[d.idx()] && !new.is_empty() {
@@ -97,7 +103,12 @@ impl RowStore {
                 .iter()
                 .map(|(o, col)| {
                     let (t, c) = (quote(s.ob_name(*o)), quote(col));
-                    format!("SELECT CAST({} AS BIGINT), {} FROM {t} WHERE {c} IN ({})", o.idx(), quote(ID), ph.join(", "))
+                    format!(
+                        "SELECT CAST({} AS BIGINT), {} FROM {t} WHERE {c} IN ({})",
+                        o.idx(),
+                        quote(ID),
+                        ph.join(", ")
+                    )
                 })
                 .collect();
             let params: Vec<SqlValue> = part.iter().map(|v| SqlValue::Text(v.clone())).collect();
@@ -110,7 +121,14 @@ impl RowStore {
     }
 
     /// Fetches the rows of `o` whose integer column `column` is one of `values`.
-    fn fetch_in(&mut self, db: &mut dyn Backend, s: &Schema, o: ObId, column: &str, values: &[i64]) -> Result<(), DbError> {
+    fn fetch_in(
+        &mut self,
+        db: &mut dyn Backend,
+        s: &Schema,
+        o: ObId,
+        column: &str,
+        values: &[i64],
+    ) -> Result<(), DbError> {
         let (sql, kinds) = select_sql(s, o);
         for part in values.chunks(CHUNK) {
             let ph: Vec<String> = (1..=part.len()).map(|i| db.placeholder(i)).collect();

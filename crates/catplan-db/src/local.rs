@@ -2,16 +2,19 @@
 //! world. From the elements the bindings name, the rule's left side is followed through the
 //! foreign keys in both directions by indexed queries (`expand.rs`), and so are its negative
 //! conditions and `forall` blocks; then the rows the gluing conditions look at: every row that
-//! points at a row the step may delete or merge (the dangling condition) and the rows that share
-//! a key with a row it adds (`unique`), and the rows whose path equations pass through a row it
-//! keeps (so the equations can be checked after the step). The rows fetched are closed under foreign keys (a valid
-//! C-set) and under the morphisms that name implied elements, and named as the whole world
-//! would name them. Every match the whole world has then lies in these rows, in the same order,
-//! with the same gluing verdicts, so the step found here is the step the whole world gives.
+//! points at a row the step may delete or merge (the dangling condition), the rows that share a
+//! key with a row it adds (`unique`), and the rows whose path equations pass through a row it
+//! keeps (so the equations can be checked after the step). The rows fetched are closed under
+//! foreign keys (a valid C-set) and under the morphisms that name implied elements, and named as
+//! the whole world would name them. Every match the whole world has then lies in these rows, in
+//! the same order, with the same gluing verdicts, so the step found here is the step the whole
+//! world gives. A generator no binding reaches takes every row of its table.
 //!
 //! What this read cannot answer soundly returns the reason instead, and the step reads the
 //! whole world: a binding by position (`#Thing3`), an unknown rule, generator or element, a
-//! label that the naming gives here but that rows not read also carry.
+//! label that the naming gives here but that rows not read also carry. Derived relations need
+//! nothing here: the world's steps do not recompute them (the rules apply as written), whichever
+//! read they use.
 
 use crate::backend::{Backend, Kind};
 use crate::ddl::{quote, LABEL, NAME};
@@ -26,7 +29,12 @@ use catplan_plan::{name_implied_parts_along, naming_hom_candidates};
 
 /// The rows a step needs as a snapshot, or why they cannot be told apart from the whole world
 /// (the step then reads it whole).
-pub fn read_local(db: &mut dyn Backend, ctx: &Ctx, rules: &RuleSet, req: &StepRequest) -> Result<Result<Snapshot, String>, DbError> {
+pub fn read_local(
+    db: &mut dyn Backend,
+    ctx: &Ctx,
+    rules: &RuleSet,
+    req: &StepRequest,
+) -> Result<Result<Snapshot, String>, DbError> {
     let s: &Schema = ctx.schema;
     let rule_name = match req {
         StepRequest::Bindings(st) => &st.rule,
@@ -76,12 +84,19 @@ fn naming_homs(db: &mut dyn Backend, s: &Schema) -> Result<Vec<HomId>, DbError> 
         .iter()
         .map(|&h| {
             let (col, table) = (quote(&s.hom(h).name), quote(s.ob_name(s.hom(h).dom)));
-            format!("(SELECT count(*) FROM (SELECT {col} FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1) AS d)")
+            format!(
+                "(SELECT count(*) FROM (SELECT {col} FROM {table} GROUP BY {col} HAVING count(*) > 1 LIMIT 1) AS d)"
+            )
         })
         .collect();
     let r = db.query(&format!("SELECT {}", shared.join(", ")), &[], &vec![Kind::Int; cands.len()])?;
     let row = r.first().cloned().unwrap_or_default();
-    Ok(cands.into_iter().enumerate().filter(|(i, _)| row.get(*i).and_then(|v| v.as_int()) == Some(0)).map(|(_, h)| h).collect())
+    Ok(cands
+        .into_iter()
+        .enumerate()
+        .filter(|(i, _)| row.get(*i).and_then(|v| v.as_int()) == Some(0))
+        .map(|(_, h)| h)
+        .collect())
 }
 
 /// The row a binding `g=e` names, found as the whole world would find it: every row that may
@@ -138,7 +153,13 @@ fn reach(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, mu
 /// attribute set, a merge): each equation's paths walked backwards from the kept parts'
 /// candidates, one indexed query a step of the path. With them read, checking the equations
 /// on the rows read after the step checks every row the step can affect.
-fn equation_rows(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, cands: &Cands) -> Result<(), DbError> {
+fn equation_rows(
+    db: &mut dyn Backend,
+    s: &Schema,
+    store: &mut RowStore,
+    rule: &Rule,
+    cands: &Cands,
+) -> Result<(), DbError> {
     let l = rule.lhs();
     for eq in s.equations() {
         for path in [&eq.lhs, &eq.rhs] {
@@ -159,7 +180,13 @@ fn equation_rows(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &
 /// The rows a rule's negative conditions and gluing conditions look at, given its left side's
 /// candidates: the extensions of each NAC; every row pointing at a candidate of a deleted or
 /// merged part; the rows sharing the legs of a key with a part the rule adds.
-fn neighbourhood(db: &mut dyn Backend, s: &Schema, store: &mut RowStore, rule: &Rule, cands: &Cands) -> Result<(), DbError> {
+fn neighbourhood(
+    db: &mut dyn Backend,
+    s: &Schema,
+    store: &mut RowStore,
+    rule: &Rule,
+    cands: &Cands,
+) -> Result<(), DbError> {
     for nac in rule.nacs() {
         let mut cn = along(&nac.map, rule.lhs(), cands, &nac.n);
         expand(db, s, store, &nac.n, &mut cn)?;
@@ -236,7 +263,12 @@ fn name_all(x: &mut CSet, naming: &[HomId]) -> Vec<String> {
     name_implied_parts_along(x, naming);
     let mut implied: Vec<String> = s
         .obs()
-        .flat_map(|o| x.parts(o).filter(|&p| !had[o.idx()][p as usize]).filter_map(|p| x.label(o, p).map(str::to_string)).collect::<Vec<_>>())
+        .flat_map(|o| {
+            x.parts(o)
+                .filter(|&p| !had[o.idx()][p as usize])
+                .filter_map(|p| x.label(o, p).map(str::to_string))
+                .collect::<Vec<_>>()
+        })
         .collect();
     implied.sort();
     implied.dedup();
@@ -246,11 +278,19 @@ fn name_all(x: &mut CSet, naming: &[HomId]) -> Vec<String> {
 /// A row not fetched that carries a label the naming gave (one statement over every table's
 /// label index): there the whole world might have withheld the label (already taken), so
 /// this read cannot tell.
-fn label_elsewhere(db: &mut dyn Backend, s: &Schema, store: &RowStore, labels: &[String]) -> Result<Option<String>, DbError> {
+fn label_elsewhere(
+    db: &mut dyn Backend,
+    s: &Schema,
+    store: &RowStore,
+    labels: &[String],
+) -> Result<Option<String>, DbError> {
     if labels.is_empty() {
         return Ok(None);
     }
     let columns: Vec<(ObId, &str)> = s.obs().map(|t| (t, LABEL)).collect();
     let found = RowStore::keys_with_text(db, s, &columns, labels)?;
-    Ok(found.into_iter().find(|(o, k)| !store.rows[o.idx()].contains_key(k)).map(|(o, k)| format!("{} row {k}", s.ob_name(o))))
+    Ok(found
+        .into_iter()
+        .find(|(o, k)| !store.rows[o.idx()].contains_key(k))
+        .map(|(o, k)| format!("{} row {k}", s.ob_name(o))))
 }

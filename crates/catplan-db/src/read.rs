@@ -97,10 +97,8 @@ pub fn set_creations(db: &mut dyn Backend, x: &mut CSet) -> Result<(), DbError> 
 /// `max` per table).
 pub fn next_ids(db: &mut dyn Backend, ctx: &Ctx) -> Result<Vec<i64>, DbError> {
     let s = ctx.schema;
-    let cols: Vec<String> = s
-        .obs()
-        .map(|o| format!("(SELECT coalesce(max({}), 0) + 1 FROM {})", quote(ID), quote(s.ob_name(o))))
-        .collect();
+    let cols: Vec<String> =
+        s.obs().map(|o| format!("(SELECT coalesce(max({}), 0) + 1 FROM {})", quote(ID), quote(s.ob_name(o)))).collect();
     let r = db.query(&format!("SELECT {}", cols.join(", ")), &[], &vec![Kind::Int; s.n_obs()])?;
     Ok(s.obs().map(|o| r.first().and_then(|r| r[o.idx()].as_int()).unwrap_or(1)).collect())
 }

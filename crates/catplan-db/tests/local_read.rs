@@ -6,7 +6,7 @@
 //! (NACs), add to relations with keys and set semantics, quantify (`forall`), update values,
 //! and match parts the bindings do not reach; on SQLite and, when configured, PostgreSQL.
 
-use catplan_db::backend::{connect, Backend, SqlValue};
+use catplan_db::backend::{connect, Backend};
 use catplan_db::test_support::{fresh_postgres, fresh_sqlite};
 use catplan_db::{ReadMode, ReadScope, RuleSet, StepRequest, World};
 use catplan_lang::Loaded;
@@ -132,7 +132,10 @@ fn instance(rng: &mut Rng) -> String {
             let i = rng.below(items);
             if !placed.contains(&i) && !things.is_empty() {
                 placed.push(i);
-                out.push(format!("  p{k} : Place {{ place_item = i{i}, place_at = {} }}", things[rng.below(things.len())]));
+                out.push(format!(
+                    "  p{k} : Place {{ place_item = i{i}, place_at = {} }}",
+                    things[rng.below(things.len())]
+                ));
             }
         }
     }
@@ -214,7 +217,11 @@ fn outcome(r: &Result<catplan_db::Applied, catplan_db::DbError>, w: &World) -> S
 
 /// The log without its times.
 fn log(w: &mut World) -> Vec<String> {
-    w.log().unwrap().iter().map(|e| format!("{} {:?} {} {} {}", e.kind, e.printed, e.deleted, e.added, e.changed)).collect()
+    w.log()
+        .unwrap()
+        .iter()
+        .map(|e| format!("{} {:?} {} {} {}", e.kind, e.printed, e.deleted, e.added, e.changed))
+        .collect()
 }
 
 /// Runs one random case on worlds `local` and `whole`; returns how many steps read locally.
@@ -227,8 +234,7 @@ fn case(seed: u64, local: &str, whole: &str) -> Result<usize, TestCaseError> {
     let (mut a, mut b) = (world(local, &l, &sql), world(whole, &l, &sql));
     let x = a.state().unwrap().state;
     let x = &x;
-    let mut names: Vec<String> =
-        x.schema().obs().flat_map(|o| x.parts(o).filter_map(move |p| x.name(o, p))).collect();
+    let mut names: Vec<String> = x.schema().obs().flat_map(|o| x.parts(o).filter_map(move |p| x.name(o, p))).collect();
     names.extend(["nosuch", "#Thing1", "b0", "i1", "pb"].map(String::from));
     let mut locally = 0;
     for _ in 0..8 {
@@ -279,9 +285,14 @@ fn a_name_taken_by_a_row_not_read_sends_the_step_to_the_whole_world() {
     ]
     .map(String::from);
     let (mut a, mut b) = (world(&fresh_sqlite("taken_a"), &l, &sql), world(&fresh_sqlite("taken_b"), &l, &sql));
-    let st = PlanStep { rule: "move".into(), bindings: Bindings(vec![("x".into(), "t0".into()), ("to".into(), "t1".into())]), shown: Vec::new() };
+    let st = PlanStep {
+        rule: "move".into(),
+        bindings: Bindings(vec![("x".into(), "t0".into()), ("to".into(), "t1".into())]),
+        shown: Vec::new(),
+    };
     let req = StepRequest::Bindings(st);
-    let (ra, rb) = (a.apply_with(&rs, &req, ReadMode::Local).unwrap(), b.apply_with(&rs, &req, ReadMode::Whole).unwrap());
+    let (ra, rb) =
+        (a.apply_with(&rs, &req, ReadMode::Local).unwrap(), b.apply_with(&rs, &req, ReadMode::Whole).unwrap());
     assert_eq!(ra.step.to_string(), "move(x=t0, from=Thing3, to=t1)");
     assert_eq!(ra.step.to_string(), rb.step.to_string());
     assert!(matches!(&ra.read, ReadScope::Whole(why) if why.contains("Thing row 4")), "{:?}", ra.read);

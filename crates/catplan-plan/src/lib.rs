@@ -82,7 +82,9 @@ pub use goal::GoalChecker;
 pub use heuristic::HeuristicKind;
 pub use limits::{default_memory_ceiling_mb, LimitKind, Limits};
 pub use plan::{parse_plan, Bindings, ParsePlanError, Plan, PlanStep};
-pub use problem::{name_implied_parts, name_implied_parts_along, naming_hom_candidates, Forbid, Goal, Pin, Problem, ProblemError};
+pub use problem::{
+    name_implied_parts, name_implied_parts_along, naming_hom_candidates, Forbid, Goal, Pin, Problem, ProblemError,
+};
 pub use search::{
     plan, plan_anytime, plan_with_progress, Algorithm, PlanError, Progress, SearchConfig, SearchResult, Status,
     ANYTIME_WEIGHTS, LANDMARKS_AFTER,
