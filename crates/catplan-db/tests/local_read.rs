@@ -4,7 +4,7 @@
 //! with the names the planner gives, a second box on one thing so that `box_is` names nothing)
 //! and random steps of rules that delete what others point at (dangling), forbid patterns
 //! (NACs), add to relations with keys and set semantics, quantify (`forall`), update values,
-//! and match parts the bindings do not reach; on SQLite and, when configured, PostgreSQL.
+//! merge elements others point at, and match parts the bindings do not reach; on SQLite and, when configured, PostgreSQL.
 
 use catplan_db::backend::{connect, Backend};
 use catplan_db::test_support::{fresh_postgres, fresh_sqlite};
@@ -47,6 +47,12 @@ rule drop_box : W {
 rule drop_item : W {
   delete { i : Item }
   forall { delete { g : Tag { tag_of = i } } }
+}
+
+rule fuse : W {
+  keep { a, c : Box }
+  add  { a = c }
+  nonmonic Thing
 }
 
 rule tag_box : W {
@@ -296,6 +302,30 @@ fn a_name_taken_by_a_row_not_read_sends_the_step_to_the_whole_world() {
     assert_eq!(ra.step.to_string(), "move(x=t0, from=Thing3, to=t1)");
     assert_eq!(ra.step.to_string(), rb.step.to_string());
     assert!(matches!(&ra.read, ReadScope::Whole(why) if why.contains("Thing row 4")), "{:?}", ra.read);
+}
+
+/// A merge re-points every row that points at the element merged away, read or not by the
+/// pattern: the items of the second box move to the first.
+#[test]
+fn a_merge_reads_every_row_pointing_at_what_it_merges() {
+    let text = format!(
+        "{SCHEMA}\ninstance start : W {{\n  t0 : Thing\n  t0.name = \"a\"\n  b0, b1 : Box {{ box_is = t0 }}\n  i0, i1 : Item {{ item_of = b1, weight = 1 }}\n}}\n"
+    );
+    let l = load_text("merge_reads", &text);
+    let rs = rules(&l);
+    let (mut a, mut b) = (world(&fresh_sqlite("merge_a"), &l, &[]), world(&fresh_sqlite("merge_b"), &l, &[]));
+    let st = PlanStep {
+        rule: "fuse".into(),
+        bindings: Bindings(vec![("a".into(), "b0".into()), ("c".into(), "b1".into())]),
+        shown: Vec::new(),
+    };
+    let req = StepRequest::Bindings(st);
+    let ra = a.apply_with(&rs, &req, ReadMode::Local);
+    let rb = b.apply_with(&rs, &req, ReadMode::Whole);
+    assert_eq!(outcome(&ra, &a), outcome(&rb, &b));
+    assert!(matches!(ra.as_ref().map(|d| &d.read), Ok(ReadScope::Local(_))), "{}", outcome(&ra, &a));
+    assert_eq!(ra.unwrap().diff.changed.len(), 2, "both items re-pointed");
+    assert_eq!(rows(&a.state().unwrap().state), rows(&b.state().unwrap().state));
 }
 
 /// The property is not vacuous: most committed steps of a fixed run read locally.
