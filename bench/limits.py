@@ -14,6 +14,9 @@ import argparse, glob, json, os, subprocess, sys, tempfile, time
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 DOMAINS = ["visitall-sat14-strips", "barman-sat14-strips", "childsnack-sat14-strips", "termes-sat18-strips",
            "parcprinter-sat11-strips"]
+# Problems whose input itself is big: psr-small p25's domain has 9,400 actions in 260,000 lines,
+# whose reading and translation take seconds of the budget.
+EXTRA = [("psr-small", "p25-s40-n3-l4-f10.pddl", "p25-domain.pddl")]
 
 
 def bakery(loaves):
@@ -63,6 +66,9 @@ def main():
             if not os.path.exists(domain):
                 domain = p.replace(".pddl", "-domain.pddl")
             cases.append((f"{d}/{os.path.basename(p)}", ["--pddl", domain, p]))
+    for d, p, domain in EXTRA:
+        if os.path.exists(os.path.join(a.ipc, d, p)):
+            cases.append((f"{d}/{p}", ["--pddl", os.path.join(a.ipc, d, domain), os.path.join(a.ipc, d, p)]))
     tmp = tempfile.mkdtemp(prefix="catplan-limits-")
     cat = os.path.join(tmp, "bakery3000.cat")
     with open(cat, "w") as f:

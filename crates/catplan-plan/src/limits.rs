@@ -221,6 +221,12 @@ impl Clock {
         self.ticks = self.ticks.wrapping_add(1);
         self.deadline.is_some_and(|d| self.ticks % 256 == 0 && Instant::now() >= d)
     }
+
+    /// Whether the deadline has passed, read at every call: for loops whose every turn is
+    /// costly (compiling a rule's searches, splitting a rule), where 256 turns can take seconds.
+    pub(crate) fn expired_now(&self) -> bool {
+        self.deadline.is_some_and(|d| Instant::now() >= d)
+    }
 }
 
 /// The memory a search may take when none is given: four fifths of what the machine (or the

@@ -170,9 +170,13 @@ impl GroundTask {
         // Reachability runs the derivations too (as rules that add their facts).
         let all_rules: Vec<Rule> = growth.rules.iter().cloned().chain(derivations).collect();
         let first_axiom = growth.rules.len() as u32;
-        let succ = Successors::new(&all_rules);
-        let compiled: Vec<CompiledRule<'_>> = all_rules.iter().map(Rule::compile).collect();
         let mut clock = Clock::new(deadline);
+        let late = |clock: &Clock| if clock.expired_now() { Err(reach::OUT_OF_TIME) } else { Ok(()) };
+        late(&clock)?;
+        let succ = Successors::new(&all_rules);
+        late(&clock)?;
+        let compiled: Vec<CompiledRule<'_>> = all_rules.iter().map(Rule::compile).collect();
+        late(&clock)?;
         let raw = reach(&mut uni, &succ, &compiled, &creations(&all_rules, &legs), &mut clock)?;
         let (axiom_raw, mut raw): (Vec<RawAction>, Vec<RawAction>) =
             raw.into_iter().partition(|a| a.rule >= first_axiom);

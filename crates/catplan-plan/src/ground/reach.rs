@@ -126,14 +126,17 @@ pub(super) fn facts_of(uni: &Universe, pattern: &CSet, at: &dyn Fn(ObId, Part) -
 /// Per rule, per fact part of its `L`: the match search with that part's image given.
 type Seeded = Vec<Vec<(ObId, Part, SearchPlan)>>;
 
-fn seeded_searches(rules: &[Rule], legs: &[Option<Vec<HomId>>]) -> Seeded {
+fn seeded_searches(rules: &[Rule], legs: &[Option<Vec<HomId>>], clock: &Clock) -> Result<Seeded, &'static str> {
     rules
         .iter()
         .map(|r| {
+            if clock.expired_now() {
+                return Err(OUT_OF_TIME);
+            }
             let s = r.lhs().schema();
             let opts = r.hom_options();
             let facts = s.obs().filter(|o| legs[o.idx()].is_some()).flat_map(|o| r.lhs().parts(o).map(move |x| (o, x)));
-            facts.map(|(o, x)| (o, x, SearchPlan::compile(r.lhs(), &opts, &[(o, x)]))).collect()
+            Ok(facts.map(|(o, x)| (o, x, SearchPlan::compile(r.lhs(), &opts, &[(o, x)]))).collect())
         })
         .collect()
 }
@@ -149,7 +152,7 @@ pub(super) fn reach(
     clock: &mut Clock,
 ) -> Result<Vec<RawAction>, &'static str> {
     let rules = succ.rules();
-    let seeded = seeded_searches(rules, &uni.legs);
+    let seeded = seeded_searches(rules, &uni.legs, clock)?;
     // The ground actions found, and a table of their indices by rule and images.
     let mut found: Vec<(u32, Box<[Part]>)> = Vec::new();
     let mut seen: HashTable<u32> = HashTable::new();

@@ -509,7 +509,8 @@ fn splits_of(
     init: &CSet,
     probes: &[Option<Probe>],
     (from, whole): (f64, &[bool]),
-) -> Vec<Option<SplitGrounding>> {
+    clock: &Clock,
+) -> Result<Vec<Option<SplitGrounding>>, RelaxError> {
     let s = &problem.schema;
     let mut fluent = vec![false; s.n_obs()];
     for rp in parts.iter() {
@@ -518,6 +519,9 @@ fn splits_of(
     let sizes: Vec<f64> = s.obs().map(|o| f64::from(init.n_parts(o))).collect();
     let mut out = Vec::new();
     for (ri, rule) in problem.rules.iter().enumerate() {
+        if clock.expired_now() {
+            return Err(RelaxError::Deadline);
+        }
         let rp = &mut parts[ri];
         let bindings = &relevance[ri];
         // (A cost read from the match needs the whole match: such rules are not split.)
@@ -545,7 +549,7 @@ fn splits_of(
         rp.ckey = (0..rp.glue_in_l.len()).filter(|&c| head.contains(&rp.glue_in_l[c])).collect();
         out.push(Some(SplitGrounding::new(sp, rule, rp, bindings)));
     }
-    out
+    Ok(out)
 }
 
 /// The universe and the ground actions as they grow (what a split rule's grounding adds to).
@@ -642,9 +646,16 @@ impl Relaxation {
         let numbers = || Numeric::new(problem, init);
         let derived: Vec<bool> = problem.schema.obs().map(|o| problem.derived.is_derived(o)).collect();
         let (original, n_derivations) = (&problem.rules, problem.derived.derivations().len());
+        let late = || match deadline.is_some_and(|d| Instant::now() >= d) {
+            true => Err(RelaxError::Deadline),
+            false => Ok(()),
+        };
+        late()?;
         let (problem, init) = view::relaxed_view(problem, init).map_err(RelaxError::Unsupported)?;
         let (problem, init) = (problem.as_ref(), init.as_ref());
+        late()?;
         let succ = &Successors::new(&problem.rules);
+        late()?;
         let build = |negation: bool, cap| {
             // Split rules keep no whole matches, which negated facts read: only plain relaxations split.
             let split_from = (!negation).then_some(split::WORTH_SPLITTING);
@@ -693,6 +704,9 @@ impl Relaxation {
         let mut offsets = Vec::new();
         let mut probes = Vec::new();
         for rule in &problem.rules {
+            if clock.expired_now() {
+                return Err(RelaxError::Deadline);
+            }
             let (rr, leg_r) = relaxed_rule(rule)?;
             let glue_in_l = s
                 .obs()
@@ -758,10 +772,13 @@ impl Relaxation {
         }
         let whole = numeric.as_ref().map_or_else(|| vec![false; problem.rules.len()], |n| n.numeric_rules(problem));
         let mut splits = match split_from {
-            Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, (from, &whole)),
+            Some(from) => splits_of(problem, &mut parts, &relevance, &u, &probes, (from, &whole), &clock)?,
             None => Vec::new(),
         };
         for (ri, rule) in problem.rules.iter().enumerate() {
+            if clock.expired_now() {
+                return Err(RelaxError::Deadline);
+            }
             let identity: Vec<Part> = parts[ri].flat.iter().map(|&(_, x)| x).collect();
             plans.push(bound_plans(rule.lhs(), &parts[ri].flat, &identity, &relevance[ri]));
         }

@@ -10,10 +10,12 @@ use serde_json::json;
 use std::io::IsTerminal;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::Arc;
+use std::time::Instant;
 
 pub fn run(a: &PlanArgs) -> Result<(), Failure> {
+    let started = Instant::now();
     if let Some(files) = &a.pddl {
-        return run_pddl(a, &files[0], &files[1]);
+        return run_pddl(a, &files[0], &files[1], started);
     }
     let file = a.file.as_deref().expect("clap requires FILE without --pddl");
     let loaded = load_cat(file, a.json)?;
@@ -22,7 +24,7 @@ pub fn run(a: &PlanArgs) -> Result<(), Failure> {
     if let Some(world) = &a.db {
         super::db::world_for_plan(&mut problem, &loaded, &decl.schema, world, file, a.json)?;
     }
-    let config = search_config(a)?;
+    let config = search_config(a, started)?;
     let mut found = Improvements::new(a, &plan_text);
     let result = search(&problem, &config, &mut |p, t| found.add(p, t))
         .map_err(|e| input_error(a.json, format!("{file}: {e}")))?;
@@ -34,18 +36,22 @@ pub fn run(a: &PlanArgs) -> Result<(), Failure> {
 }
 
 /// Plans a PDDL task; the plan prints (and `--plan-out` writes) in IPC form with PDDL names.
-fn run_pddl(a: &PlanArgs, domain: &str, problem_file: &str) -> Result<(), Failure> {
+fn run_pddl(a: &PlanArgs, domain: &str, problem_file: &str, started: Instant) -> Result<(), Failure> {
     if a.report.is_some() {
         return Err(input_error(a.json, "--report needs a .cat problem (try `catplan import` first)".into()));
     }
     let task = load_pddl(domain, problem_file, a.json)?;
-    let config = search_config(a)?;
+    let config = search_config(a, started)?;
     let ipc = |p: &Plan| task.ipc_plan(&p.steps);
     let mut found = Improvements::new(a, &ipc);
     let result = search(&task.problem, &config, &mut |p, t| found.add(p, t))
         .map_err(|e| input_error(a.json, format!("{problem_file}: {e}")))?;
     let text = result.solved().then(|| task.ipc_plan(&result.steps));
-    report(a, &config, &task.problem, &result, text, found.finish()?)
+    let reported = report(a, &config, &task.problem, &result, text, found.finish()?);
+    // The process ends here: a task of millions of parts is left to the operating system
+    // rather than freed for seconds past the time limit.
+    std::mem::forget(task);
+    reported
 }
 
 /// The plans `--anytime` finds, each reported as it comes: a comment line on stdout (not
@@ -122,8 +128,9 @@ pub(crate) fn find_problem<'a>(
     }
 }
 
-/// The search configuration the options ask for.
-fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
+/// The search configuration the options ask for; `--max-time` counts from `started` (the
+/// command's start), so reading and translating the input spend the same budget.
+fn search_config(a: &PlanArgs, started: Instant) -> Result<SearchConfig, Failure> {
     let mut c =
         SearchConfig::choose_named(a.search.as_deref(), a.heuristic.as_deref(), a.optimal).map_err(Failure::Input)?;
     c.weight = a.weight;
@@ -139,7 +146,7 @@ fn search_config(a: &PlanArgs) -> Result<SearchConfig, Failure> {
     // Ctrl-C asks the search to stop; it then returns its statistics like any other limit.
     let _ = ctrlc::set_handler(move || flag.store(true, Ordering::SeqCst));
     c.limits = Limits {
-        max_time: a.max_time.and_then(|l| l.0),
+        max_time: a.max_time.and_then(|l| l.0).map(|t| t.saturating_sub(started.elapsed())),
         max_states: a.max_states.and_then(|l| l.0),
         // Without --max-memory, a ceiling of four fifths of the machine's memory keeps a
         // runaway search from taking the machine down (`--max-memory inf` lifts it).
@@ -260,4 +267,25 @@ fn show_states(problem: &Problem, plan: &catplan_plan::Plan) -> Result<(), Failu
         out.push_str(&crate::format::tables(x, &catplan_lang::element_names(x), "  "));
     }
     emit(None, &out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::cli::{Cli, Command};
+    use clap::Parser;
+    use std::time::Duration;
+
+    /// `--max-time` is the whole command's budget: what reading the input took is not given
+    /// to the search again (a 260,000-line PDDL domain takes seconds to translate).
+    #[test]
+    fn the_time_limit_counts_from_the_command_start() {
+        let cli = Cli::try_parse_from(["catplan", "plan", "--pddl", "d.pddl", "p.pddl", "--max-time", "5"]).unwrap();
+        let Command::Plan(a) = cli.command else { panic!("not a plan command") };
+        let started = Instant::now() - Duration::from_secs(3);
+        let left = search_config(&a, started).unwrap().limits.max_time.unwrap();
+        assert!(left <= Duration::from_secs(2), "{left:?} left of 5 s after 3 s of reading");
+        let late = Instant::now() - Duration::from_secs(9);
+        assert_eq!(search_config(&a, late).unwrap().limits.max_time, Some(Duration::ZERO));
+    }
 }
