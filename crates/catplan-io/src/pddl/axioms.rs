@@ -6,18 +6,22 @@
 //! action or rule it occurs in that it uses. A negated `exists` is lifted the same way. The new
 //! predicate sits one stratum above what `c` negates, so the rules stay stratified when the
 //! domain's are.
+//!
+//! The conditions of conditional effects (`when`) have every universal condition and every
+//! negated `exists` lifted, whatever its body: a block or a rule case holds literals only, so
+//! FD's auxiliary predicate is the one way to say them (`when.rs` then splits the rest).
 
-use catplan_pddl::{Condition, DerivedRule, Domain, Name, PredicateDecl, Problem, Span, Term, TypedName};
+use catplan_pddl::{Condition, DerivedRule, Domain, Effect, Name, PredicateDecl, Problem, Span, Term, TypedName};
 use std::collections::HashSet;
 
-/// The domain and problem with the universal conditions of the actions' preconditions, the
-/// goal and the derived rules lifted (unchanged where none needs it).
+/// The domain and problem with the universal conditions of the actions' preconditions and
+/// effect conditions, the goal and the derived rules lifted (unchanged where none needs it).
 pub(crate) fn lift_universals(d: &Domain, p: &Problem) -> (Domain, Problem) {
     let mut out = d.clone();
     let mut problem = p.clone();
     let mut taken: HashSet<String> = d.predicates.iter().map(|p| p.name.as_str().to_string()).collect();
     if let Some(goal) = &p.goal {
-        let mut lift = Lift { taken: &mut taken, new: Vec::new(), base: "goal".into() };
+        let mut lift = Lift::new(&mut taken, "goal".into());
         problem.goal = Some(lift.condition(goal, true, &[]));
         for r in lift.new {
             out.predicates.push(r.head.clone());
@@ -25,9 +29,13 @@ pub(crate) fn lift_universals(d: &Domain, p: &Problem) -> (Domain, Problem) {
         }
     }
     for a in &mut out.actions {
-        let Some(pre) = &a.precondition else { continue };
-        let mut lift = Lift { taken: &mut taken, new: Vec::new(), base: a.name.as_str().to_string() };
-        a.precondition = Some(lift.condition(pre, true, &a.parameters));
+        let mut lift = Lift::new(&mut taken, a.name.as_str().to_string());
+        if let Some(pre) = &a.precondition {
+            a.precondition = Some(lift.condition(pre, true, &a.parameters));
+        }
+        if let Some(e) = &a.effect {
+            a.effect = Some(lift.effect(e, &a.parameters));
+        }
         for r in lift.new {
             out.predicates.push(r.head.clone());
             out.derived.push(r);
@@ -36,7 +44,7 @@ pub(crate) fn lift_universals(d: &Domain, p: &Problem) -> (Domain, Problem) {
     let mut i = 0;
     while i < out.derived.len() {
         let rule = out.derived[i].clone();
-        let mut lift = Lift { taken: &mut taken, new: Vec::new(), base: rule.head.name.as_str().to_string() };
+        let mut lift = Lift::new(&mut taken, rule.head.name.as_str().to_string());
         let condition = lift.condition(&rule.condition, true, &rule.head.parameters);
         out.derived[i].condition = condition;
         for r in lift.new {
@@ -53,9 +61,38 @@ struct Lift<'a> {
     taken: &'a mut HashSet<String>,
     new: Vec<DerivedRule>,
     base: String,
+    /// Lift every universal condition, not only those that need a negative literal inside
+    /// (in the conditions of conditional effects).
+    every: bool,
 }
 
-impl Lift<'_> {
+impl<'a> Lift<'a> {
+    fn new(taken: &'a mut HashSet<String>, base: String) -> Self {
+        Lift { taken, new: Vec::new(), base, every: false }
+    }
+
+    /// `e` with the universal conditions of its conditional effects lifted; `scope` the
+    /// variables bound around it.
+    fn effect(&mut self, e: &Effect, scope: &[TypedName]) -> Effect {
+        match e {
+            Effect::And { parts, span } => {
+                Effect::And { parts: parts.iter().map(|p| self.effect(p, scope)).collect(), span: *span }
+            }
+            Effect::Forall { variables, body, span } => Effect::Forall {
+                variables: variables.clone(),
+                body: Box::new(self.effect(body, &extended(scope, variables))),
+                span: *span,
+            },
+            Effect::When { condition, effect, span } => {
+                self.every = true;
+                let condition = self.condition(condition, true, scope);
+                self.every = false;
+                Effect::When { condition, effect: Box::new(self.effect(effect, scope)), span: *span }
+            }
+            other => other.clone(),
+        }
+    }
+
     /// `c` (at polarity `positive`) with what needs it lifted; `scope` the variables bound
     /// around it.
     fn condition(&mut self, c: &Condition, positive: bool, scope: &[TypedName]) -> Condition {
@@ -75,12 +112,12 @@ impl Lift<'_> {
                 consequent: Box::new(self.condition(consequent, positive, scope)),
                 span: *span,
             },
-            Condition::Forall { variables, body, span } if positive && needs_negative(body, false) => {
+            Condition::Forall { variables, body, span } if positive && (self.every || needs_negative(body, false)) => {
                 let not_body = Condition::Not { condition: body.clone(), span: *span };
                 let aux = self.aux(c, scope, exists(variables, not_body, *span), *span);
                 Condition::Not { condition: Box::new(aux), span: *span }
             }
-            Condition::Exists { variables, body, span } if !positive && needs_negative(body, true) => {
+            Condition::Exists { variables, body, span } if !positive && (self.every || needs_negative(body, true)) => {
                 self.aux(c, scope, exists(variables, (**body).clone(), *span), *span)
             }
             Condition::Forall { variables, body, span } => {
@@ -161,7 +198,7 @@ fn needs_negative(c: &Condition, positive: bool) -> bool {
 }
 
 /// The variable names a condition mentions.
-fn variables_of(c: &Condition) -> HashSet<String> {
+pub(crate) fn variables_of(c: &Condition) -> HashSet<String> {
     let mut out = HashSet::new();
     let mut stack = vec![c];
     let term = |t: &Term, out: &mut HashSet<String>| {

@@ -16,7 +16,7 @@ use catplan_pddl::{Condition, Span};
 pub(crate) const MAX_DISJUNCTS: usize = 64;
 
 /// One conjunction of the normal form: conditions a [`super::condition::Reader`] reads.
-type Conj = Vec<Condition>;
+pub(crate) type Conj = Vec<Condition>;
 
 /// The disjuncts of `cond`, each an `and` of what a rule can say (`cond` itself if it holds no
 /// `or`, `imply` or `forall`); `what` names the condition in errors ("the precondition of
@@ -29,9 +29,19 @@ pub(crate) fn disjuncts(c: &Ctx<'_>, cond: &Condition, what: &str) -> Result<Vec
     if !needs_normal_form(cond) {
         return Ok(vec![cond.clone()]);
     }
-    let nf = Normal { c, what, span: cond.span() };
+    let nf = Normal { c, what, span: cond.span(), full: false };
     let out = nf.dnf(cond, true)?;
     Ok(out.into_iter().map(|parts| Condition::And { parts, span: cond.span() }).collect())
+}
+
+/// The full disjunctive normal form of `cond`, a condition whose universal conditions are
+/// lifted (`axioms.rs`): each disjunct a list of literals (atoms, equalities and their
+/// negations) and positive `exists` over such lists; `what` as for [`disjuncts`].
+///
+/// # Errors
+/// As [`disjuncts`].
+pub(crate) fn normal_form(c: &Ctx<'_>, cond: &Condition, what: &str) -> Result<Vec<Conj>, PddlError> {
+    Normal { c, what, span: cond.span(), full: true }.dnf(cond, true)
 }
 
 /// Whether a condition holds `or`, `imply` or `forall` somewhere.
@@ -54,6 +64,9 @@ struct Normal<'a> {
     c: &'a Ctx<'a>,
     what: &'a str,
     span: Span,
+    /// Push negations down to the literals and distribute every `exists` (not only where an
+    /// `or`, `imply` or `forall` needs it).
+    full: bool,
 }
 
 impl Normal<'_> {
@@ -62,7 +75,7 @@ impl Normal<'_> {
         match (cond, positive) {
             (Condition::And { parts, .. }, true) | (Condition::Or { parts, .. }, false) => self.all(parts, positive),
             (Condition::Or { parts, .. }, true) => self.any(parts.iter().map(|p| (p, true))),
-            (Condition::And { parts, .. }, false) if needs_normal_form(cond) => {
+            (Condition::And { parts, .. }, false) if self.full || needs_normal_form(cond) => {
                 self.any(parts.iter().map(|p| (p, false)))
             }
             (Condition::Not { condition, .. }, _) => self.dnf(condition, !positive),
@@ -73,7 +86,7 @@ impl Normal<'_> {
                 let (a, b) = (self.dnf(antecedent, true)?, self.dnf(consequent, false)?);
                 self.product(a, b)
             }
-            (Condition::Exists { variables, body, span }, true) if needs_normal_form(body) => {
+            (Condition::Exists { variables, body, span }, true) if self.full || needs_normal_form(body) => {
                 let each = self.dnf(body, true)?;
                 Ok(each.into_iter().map(|d| vec![exists(variables, d, *span)]).collect())
             }

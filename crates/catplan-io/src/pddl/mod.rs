@@ -37,8 +37,10 @@ mod functions;
 mod lower;
 pub(crate) mod names;
 mod normalize;
+mod rename;
 mod translate;
 mod variants;
+mod when;
 
 pub use error::{PddlError, PddlErrorKind, PddlFile};
 pub use export::export;
@@ -100,6 +102,7 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
     let d = catplan_pddl::parse_domain(domain_src).map_err(|e| PddlError::syntax(PddlFile::Domain, e))?;
     let p = catplan_pddl::parse_problem(problem_src).map_err(|e| PddlError::syntax(PddlFile::Problem, e))?;
     let (d, p) = axioms::lift_universals(&d, &p);
+    let d = when::split(&d, &normalize::Ctx { file: PddlFile::Domain, src: domain_src })?;
     let task = normalize::normalize(&d, domain_src, &p, problem_src)?;
     let compat = lower::Compat::new(&task);
     let protos = variants::all_protos(&task, &compat, domain_src)?;

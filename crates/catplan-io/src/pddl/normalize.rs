@@ -138,6 +138,10 @@ pub(crate) struct NWhen {
     pub(crate) add: Vec<NAtom<NTerm>>,
     /// Deleted atoms.
     pub(crate) del: Vec<NAtom<NTerm>>,
+    /// Equalities of the condition.
+    pub(crate) eq: Vec<(NTerm, NTerm)>,
+    /// Inequalities of the condition.
+    pub(crate) neq: Vec<(NTerm, NTerm)>,
 }
 
 /// A checked task.
@@ -532,7 +536,8 @@ fn effect_atoms(reader: &Reader<'_>, effs: &[(&Atom, bool)]) -> Result<AddDel, P
     Ok((add, del))
 }
 
-/// Reads the condition of a conditional effect: a conjunction of atoms and negated atoms.
+/// Reads the condition of a conditional effect: a conjunction of atoms, equalities and their
+/// negations (`when.rs` brought every other condition to those).
 fn when_literals(c: &Ctx<'_>, reader: &Reader<'_>, cond: &Condition, w: &mut NWhen) -> Result<(), PddlError> {
     match cond {
         Condition::And { parts, .. } => parts.iter().try_for_each(|p| when_literals(c, reader, p, w)),
@@ -540,9 +545,17 @@ fn when_literals(c: &Ctx<'_>, reader: &Reader<'_>, cond: &Condition, w: &mut NWh
             w.pos.push(reader.atom(a, &[])?);
             Ok(())
         }
+        Condition::Equality { left, right, .. } => {
+            w.eq.push((reader.term(left)?, reader.term(right)?));
+            Ok(())
+        }
         Condition::Not { condition, span } => match condition.as_ref() {
             Condition::Atom(a) => {
                 w.neg.push(reader.atom(a, &[])?);
+                Ok(())
+            }
+            Condition::Equality { left, right, .. } => {
+                w.neq.push((reader.term(left)?, reader.term(right)?));
                 Ok(())
             }
             _ => Err(c.unsupported(*span, "conditions of conditional effects other than conjunctions of literals")),

@@ -91,18 +91,19 @@ fn type_choices(task: &NTask, ai: usize, dsrc: &str) -> Result<Vec<Vec<usize>>, 
     Ok(choices)
 }
 
-/// A conditional effect over the rule's variables: its condition's atoms and negated atoms,
-/// and what it adds and deletes.
-struct When {
-    pos: Vec<NAtom<usize>>,
-    neg: Vec<NAtom<usize>>,
-    add: Vec<NAtom<usize>>,
-    del: Vec<NAtom<usize>>,
+/// A literal of a conditional effect's condition, and whether it is positive.
+#[derive(Clone, Copy)]
+enum Literal<'a> {
+    Atom(&'a NAtom<usize>, bool),
+    Same((usize, usize), bool),
 }
 
+/// A rule of an action before its variables are merged, and the pairs of variables to merge.
+type Case = (Proto, Vec<(usize, usize)>);
+
 /// The rule of action `ai` with the given type choice, before the variants of its deletes,
-/// and its conditional effects.
-fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Proto, Vec<(usize, usize)>, Vec<When>) {
+/// the pairs of its variables that are equal, and its conditional effects.
+fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Case, Vec<WhenLists>) {
     let a = &task.actions[ai];
     let mut low = Lowering::new(task, &a.cond.vars, choice);
     let pre = low.atoms(&a.cond.pre);
@@ -114,45 +115,68 @@ fn base_proto(task: &NTask, ai: usize, choice: &[usize]) -> (Proto, Vec<(usize, 
     let when = a
         .when
         .iter()
-        .map(|w| When {
+        .map(|w| WhenLists {
             pos: low.atoms(&w.pos),
             neg: low.atoms(&w.neg),
+            eq: low.pairs(&w.eq),
+            neq: low.pairs(&w.neq),
             add: low.atoms(&w.add),
             del: low.atoms(&w.del),
         })
         .collect();
     let cond = Cond { vars: low.vars, pre, neg, neq };
     let p = Proto { action: ai, cond, param_vars: (0..a.arity).collect(), del, add, cost: a.cost, nacs: Vec::new() };
-    (p, eq, when)
+    ((p, eq), when)
+}
+
+/// A conditional effect over the rule's variables: its condition's atoms, negated atoms,
+/// equalities and inequalities, and what it adds and deletes.
+struct WhenLists {
+    pos: Vec<NAtom<usize>>,
+    neg: Vec<NAtom<usize>>,
+    eq: Vec<(usize, usize)>,
+    neq: Vec<(usize, usize)>,
+    add: Vec<NAtom<usize>>,
+    del: Vec<NAtom<usize>>,
+}
+
+impl WhenLists {
+    fn literals(&self) -> Vec<Literal<'_>> {
+        let atoms = self.pos.iter().map(|a| Literal::Atom(a, true)).chain(self.neg.iter().map(|a| Literal::Atom(a, false)));
+        let pairs = self.eq.iter().map(|&p| Literal::Same(p, true)).chain(self.neq.iter().map(|&p| Literal::Same(p, false)));
+        atoms.chain(pairs).collect()
+    }
+}
+
+/// `case` with `literal` holding (`positive`) or failing.
+fn hold((q, eq): &mut Case, literal: Literal<'_>, positive: bool) {
+    match literal {
+        Literal::Atom(atom, p) if p == positive => q.cond.pre.push(atom.clone()),
+        Literal::Atom(atom, _) => q.cond.neg.push(Neg::atom(atom.clone())),
+        Literal::Same(pair, p) if p == positive => eq.push(pair),
+        Literal::Same(pair, _) => q.cond.neq.push(pair),
+    }
 }
 
 /// The rules of a rule with conditional effects: one per way each effect's condition holds or
 /// fails, the ways disjoint (for a condition `l1 ∧ … ∧ lk`: all hold, or `l1 … l(i-1)` hold and
 /// `li` fails, for each `i`), each with the effects whose conditions hold. Every state where
 /// the action applies is then the state of exactly one of them.
-fn condition_cases(p: Proto, when: &[When]) -> Vec<Proto> {
+fn condition_cases(p: Case, when: &[WhenLists]) -> Vec<Case> {
     let mut out = vec![p];
     for w in when {
-        let literals: Vec<(&NAtom<usize>, bool)> =
-            w.pos.iter().map(|a| (a, true)).chain(w.neg.iter().map(|a| (a, false))).collect();
-        let hold = |q: &mut Proto, atom: &NAtom<usize>, positive: bool| {
-            if positive {
-                q.cond.pre.push(atom.clone());
-            } else {
-                q.cond.neg.push(Neg::atom(atom.clone()));
-            }
-        };
+        let literals = w.literals();
         let mut next = Vec::new();
         for q in out {
             let mut all = q.clone();
-            literals.iter().for_each(|&(a, positive)| hold(&mut all, a, positive));
-            all.add.extend(w.add.iter().cloned());
-            all.del.extend(w.del.iter().cloned());
+            literals.iter().for_each(|&l| hold(&mut all, l, true));
+            all.0.add.extend(w.add.iter().cloned());
+            all.0.del.extend(w.del.iter().cloned());
             next.push(all);
-            for (i, &(a, positive)) in literals.iter().enumerate() {
+            for (i, &l) in literals.iter().enumerate() {
                 let mut fails = q.clone();
-                literals[..i].iter().for_each(|&(b, pb)| hold(&mut fails, b, pb));
-                hold(&mut fails, a, !positive);
+                literals[..i].iter().for_each(|&m| hold(&mut fails, m, true));
+                hold(&mut fails, l, false);
                 next.push(fails);
             }
         }
@@ -168,8 +192,8 @@ fn condition_cases(p: Proto, when: &[When]) -> Vec<Proto> {
 fn action_protos(task: &NTask, compat: &Compat, ai: usize, dsrc: &str) -> Result<Vec<Proto>, PddlError> {
     let mut out = Vec::new();
     let cases = type_choices(task, ai, dsrc)?.into_iter().flat_map(|choice| {
-        let (base, eq, when) = base_proto(task, ai, &choice);
-        condition_cases(base, &when).into_iter().map(move |case| (case, eq.clone()))
+        let (base, when) = base_proto(task, ai, &choice);
+        condition_cases(base, &when)
     });
     for (case, eq) in cases {
         // Positive equalities merge variables.
