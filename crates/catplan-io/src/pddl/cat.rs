@@ -42,6 +42,11 @@ struct Gens {
 }
 
 impl Gens {
+    /// Whether it has an element of type `t`.
+    fn reaches(&self, w: &Writer<'_>, t: usize) -> bool {
+        self.bottoms.iter().any(|(_, b)| isa_path(&w.t.task, &w.t.layout.isa, *b, t).is_some())
+    }
+
     /// The path to the element of type `t`.
     fn path(&self, w: &Writer<'_>, t: usize) -> String {
         for (g, b) in &self.bottoms {
@@ -503,8 +508,8 @@ impl Writer<'_> {
     }
 
     /// A `forall` block: its own variables and constants (with markers) and kept condition
-    /// facts, its deleted and added facts, a `forbid` per negated atom and per inequality with
-    /// a constant.
+    /// facts, its deleted and added facts, a `forbid` per negated atom and per inequality (with
+    /// a constant: its marker on the variable; of two variables: the equation between them).
     fn forall(&mut self, b: &BlockProto, vars: &[Gens], names: &mut Names, unit: Option<&str>) {
         let layout = &self.t.layout;
         let schema = self.t.problem.schema.clone();
@@ -558,7 +563,10 @@ impl Writer<'_> {
                 (_, Some(c)) => (lo, c),
                 (Some(c), None) => (hi, c),
                 (None, None) => {
-                    self.line(2, "# note: an inequality between two variables of this block is not written (the import checks it)");
+                    match self.same(&all[lo], &all[hi]) {
+                        Some((l, r)) => self.line(2, &format!("forbid {{ {l} = {r} }}")),
+                        None => self.line(2, "# note: an inequality between two variables of this block is not written (the import checks it)"),
+                    }
                     continue;
                 }
             };
@@ -573,6 +581,13 @@ impl Writer<'_> {
             self.line(2, &line);
         }
         self.line(1, "}");
+    }
+
+    /// The two sides of an equation that makes the variables `a` and `b` one object: their
+    /// paths to a table both have an element in (`None` if there is none).
+    fn same(&self, a: &Gens, b: &Gens) -> Option<(String, String)> {
+        let t = self.t.layout.kept_order.iter().copied().find(|&t| a.reaches(self, t) && b.reaches(self, t))?;
+        Some((a.path(self, t), b.path(self, t)))
     }
 
     /// The `keep` block: the variables (with the markers of constants) and the kept facts.

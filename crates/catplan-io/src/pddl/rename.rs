@@ -44,11 +44,9 @@ pub(crate) fn effect(e: &Effect, from: &str, to: &Name) -> Effect {
         Effect::Forall { variables, body, span } if !binds(variables, from) => {
             Effect::Forall { variables: variables.clone(), body: Box::new(effect(body, from, to)), span: *span }
         }
-        Effect::When { condition: c, effect: x, span } => Effect::When {
-            condition: condition(c, from, to),
-            effect: Box::new(effect(x, from, to)),
-            span: *span,
-        },
+        Effect::When { condition: c, effect: x, span } => {
+            Effect::When { condition: condition(c, from, to), effect: Box::new(effect(x, from, to)), span: *span }
+        }
         other => other.clone(),
     }
 }

@@ -158,7 +158,6 @@ pub(crate) fn translate(
                 marked[c] = true;
             }
         }
-        b.neq.iter().for_each(|&(_, o)| marked[o] = true);
     }
     if let Some(g) = goal {
         mark_used(&mut pred_used, &mut type_used, &g.cond.pre, &g.cond.vars, &g.forbids);

@@ -142,8 +142,10 @@ struct WhenLists {
 
 impl WhenLists {
     fn literals(&self) -> Vec<Literal<'_>> {
-        let atoms = self.pos.iter().map(|a| Literal::Atom(a, true)).chain(self.neg.iter().map(|a| Literal::Atom(a, false)));
-        let pairs = self.eq.iter().map(|&p| Literal::Same(p, true)).chain(self.neq.iter().map(|&p| Literal::Same(p, false)));
+        let atoms =
+            self.pos.iter().map(|a| Literal::Atom(a, true)).chain(self.neg.iter().map(|a| Literal::Atom(a, false)));
+        let pairs =
+            self.eq.iter().map(|&p| Literal::Same(p, true)).chain(self.neq.iter().map(|&p| Literal::Same(p, false)));
         atoms.chain(pairs).collect()
     }
 }

@@ -75,7 +75,9 @@ impl Split<'_> {
                 }
                 Effect::Forall { variables, body, span: at } => {
                     let inner = inside_forall(cond, variables, body, span, bound);
-                    out.push(self.effect(&Effect::Forall { variables: inner.0, body: Box::new(inner.1), span: *at }, bound)?);
+                    out.push(
+                        self.effect(&Effect::Forall { variables: inner.0, body: Box::new(inner.1), span: *at }, bound)?,
+                    );
                 }
                 other => plain.push(other.clone()),
             }
@@ -116,7 +118,8 @@ fn inside_forall(
     let mut vars: Vec<TypedName> = Vec::new();
     let mut body = body.clone();
     for v in variables {
-        let taken = |n: &str| used.contains(n) || bound.iter().any(|b| b == n) || vars.iter().any(|w| w.name.as_str() == n);
+        let taken =
+            |n: &str| used.contains(n) || bound.iter().any(|b| b == n) || vars.iter().any(|w| w.name.as_str() == n);
         let name = rename::fresh(&v.name, &taken);
         if name.as_str() != v.name.as_str() {
             body = rename::effect(&body, v.name.as_str(), &name);
@@ -133,7 +136,8 @@ fn is_literals(c: &Condition) -> bool {
         match c {
             Condition::And { parts, .. } => stack.extend(parts),
             Condition::Atom(_) | Condition::Equality { .. } => {}
-            Condition::Not { condition, .. } if matches!(**condition, Condition::Atom(_) | Condition::Equality { .. }) => {}
+            Condition::Not { condition, .. }
+                if matches!(**condition, Condition::Atom(_) | Condition::Equality { .. }) => {}
             _ => return false,
         }
     }

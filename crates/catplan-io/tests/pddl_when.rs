@@ -1,0 +1,213 @@
+//! Conditions of conditional effects in every form Fast Downward's translator accepts: `or`,
+//! `imply`, `exists`, `forall`, negated `exists`, equality and inequality, a `when` inside a
+//! `when` and a `forall` inside a `when` (PDDL.md, "Conditions of conditional effects").
+//! Hand-made tasks plan their hand-worked optimal costs by breadth-first search and A* (on the
+//! ground form where there is one, and on C-sets), which Fast Downward's optimal search finds
+//! too (when `CATPLAN_FAST_DOWNWARD` is set); VAL accepts every plan (when `CATPLAN_VALIDATE`
+//! is set); the `.cat` file `catplan import` writes checks and plans the same costs; the IPC
+//! sample's assembly problems import and plan VAL-valid plans.
+
+mod pddl_support;
+
+use catplan_io::pddl::load;
+use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig, Status};
+use pddl_support::*;
+use std::path::{Path, PathBuf};
+
+/// One action per form of condition. `tick` marks an item done if it is red or blue (`or`);
+/// `check` makes it ok if it is red or not big (`imply`); `light` makes `ready` if some item is
+/// done (`exists`, a `forall` block) and `all-done` if every item is (`forall`, a derived
+/// predicate); `ring` makes `calm` if no red item is not done (a negated `exists` with a
+/// negative literal inside); `pair` says whether its two items are one (`=`, `(not (= ...))`);
+/// `stamp` has a `forall` as a `when`'s effect; `wash` unpaints an item if another item is
+/// blue (an `exists` with an inequality, deleting).
+const FORMS: &str = "(define (domain forms)
+  (:requirements :adl)
+  (:types item)
+  (:predicates (red ?x - item) (blue ?x - item) (big ?x - item) (seen ?x - item) (done ?x - item)
+    (checked ?x - item) (ok ?x - item) (lit) (ready) (all-done) (calm) (rang)
+    (self ?x - item) (linked ?x ?y - item) (huge ?x - item) (near ?x ?y - item) (stamped ?x - item))
+  (:action paint :parameters (?x - item) :precondition (not (red ?x)) :effect (red ?x))
+  (:action tick :parameters (?x - item) :precondition (not (seen ?x))
+    :effect (and (seen ?x) (when (or (red ?x) (blue ?x)) (done ?x))))
+  (:action check :parameters (?x - item) :precondition (not (checked ?x))
+    :effect (and (checked ?x) (when (imply (big ?x) (red ?x)) (ok ?x))))
+  (:action light :parameters () :precondition (not (lit))
+    :effect (and (lit)
+      (when (exists (?y - item) (done ?y)) (ready))
+      (when (forall (?y - item) (done ?y)) (all-done))))
+  (:action ring :parameters () :precondition (not (rang))
+    :effect (and (rang) (when (not (exists (?y - item) (and (red ?y) (not (done ?y))))) (calm))))
+  (:action pair :parameters (?x ?y - item) :precondition (and)
+    :effect (and (when (= ?x ?y) (self ?x)) (when (not (= ?x ?y)) (linked ?x ?y))))
+  (:action stamp :parameters (?x - item) :precondition (not (stamped ?x))
+    :effect (and (stamped ?x)
+      (when (and (red ?x) (big ?x)) (huge ?x))
+      (when (red ?x) (forall (?y - item) (when (blue ?y) (near ?x ?y))))))
+  (:action wash :parameters (?x - item) :precondition (red ?x)
+    :effect (when (exists (?y - item) (and (blue ?y) (not (= ?y ?x)))) (not (red ?x)))))";
+
+fn problem(name: &str, objects: &str, init: &str, goal: &str) -> String {
+    format!("(define (problem t-{name}) (:domain forms) (:objects {objects} - item) (:init {init}) (:goal {goal}))")
+}
+
+/// Hand-made tasks and their hand-worked optimal costs (`None`: unsolvable).
+fn hand_made() -> Vec<(&'static str, String, Option<f64>)> {
+    vec![
+        // `or`: tick b (blue), paint a and tick a.
+        ("or", problem("or", "a b", "(blue b)", "(and (done a) (done b))"), Some(3.0)),
+        // `imply`: check b (not big); a is big: paint it, check it.
+        ("imply", problem("imply", "a b", "(big a)", "(and (ok a) (ok b))"), Some(3.0)),
+        // `exists`: tick a (red, so done), then light.
+        ("exists", problem("exists", "a b", "(red a)", "(ready)"), Some(2.0)),
+        // `forall`: both items done before the one light: tick a, paint b, tick b, light.
+        ("forall", problem("forall", "a b", "(red a)", "(all-done)"), Some(4.0)),
+        // Lit too early: light once, with a not done, never makes `all-done`.
+        ("forall-late", problem("forall-late", "a", "(red a) (lit)", "(all-done)"), None),
+        // Negated `exists`: both red items done before ringing.
+        ("not-exists", problem("not-exists", "a b", "(red a) (red b)", "(calm)"), Some(3.0)),
+        // ... and with no red item, ringing is enough.
+        ("not-exists-0", problem("not-exists-0", "a", "", "(and (calm) (rang))"), Some(1.0)),
+        // `=` and `(not (= ...))`: pair a a, pair a b.
+        ("equality", problem("equality", "a b", "", "(and (self a) (linked a b) (not (linked a a)))"), Some(2.0)),
+        // A `forall` as a `when`'s effect: stamp a; paint b, stamp b.
+        (
+            "nested",
+            problem("nested", "a b", "(red a) (big a) (blue b)", "(and (huge a) (near a b) (near b b))"),
+            Some(3.0),
+        ),
+        // An `exists` with an inequality that deletes: another item is blue.
+        ("wash", problem("wash", "a b", "(red a) (blue b)", "(not (red a))"), Some(1.0)),
+        // ... and only a itself is blue: a stays red.
+        ("wash-self", problem("wash-self", "a", "(red a) (blue a)", "(not (red a))"), None),
+    ]
+}
+
+/// A `when` inside a `when` (Fast Downward reads it; VAL does not): a lamp lights where the
+/// power is on and the lamp is plugged in.
+const NESTED: &str = "(define (domain nested)
+  (:requirements :adl)
+  (:predicates (power) (plugged ?l) (lit ?l) (flipped ?l))
+  (:action power-on :parameters () :precondition (not (power)) :effect (power))
+  (:action plug :parameters (?l) :precondition (not (plugged ?l)) :effect (plugged ?l))
+  (:action flip :parameters (?l) :precondition (not (flipped ?l))
+    :effect (and (flipped ?l) (when (power) (when (plugged ?l) (lit ?l))))))";
+
+#[test]
+fn a_when_inside_a_when_conjoins_the_conditions() {
+    let fd = fast_downward_tool();
+    let p = |goal: &str, init: &str| {
+        format!("(define (problem n) (:domain nested) (:objects a b) (:init {init}) (:goal {goal}))")
+    };
+    // power on, plug a, flip a; with b plugged but no power, flipping b lights nothing.
+    for (prob, optimal) in [(p("(lit a)", ""), Some(3.0)), (p("(lit b)", "(plugged b) (flipped b)"), None)] {
+        let task = load(NESTED, &prob).unwrap_or_else(|e| panic!("{}", e.render("nested.pddl", NESTED)));
+        for ground in [true, false] {
+            let r = run_on(&task, Algorithm::Bfs, HeuristicKind::Blind, ground, 60);
+            assert_eq!(r.cost, optimal, "{prob} ground={ground}: {:?}", r.status);
+            let (dp, pp) = files(NESTED, &prob);
+            if optimal.is_some() {
+                check_plan(&task, &r, (&dp, &pp), None, &prob);
+            }
+            if let Some(fd) = &fd {
+                assert_eq!(fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan) as f64), optimal, "{prob}");
+            }
+        }
+    }
+}
+
+fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
+    let (dp, pp) = (scratch("domain.pddl"), scratch("problem.pddl"));
+    std::fs::write(&dp, d).expect("write");
+    std::fs::write(&pp, p).expect("write");
+    (dp, pp)
+}
+
+#[test]
+fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
+    let (val, fd) = (validate_tool(), fast_downward_tool());
+    for (name, p, optimal) in hand_made() {
+        let task = load(FORMS, &p).unwrap_or_else(|e| panic!("{name}: {}", e.render("forms.pddl", FORMS)));
+        let (dp, pp) = files(FORMS, &p);
+        for (a, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Bfs, HeuristicKind::Blind)] {
+            for ground in [true, false] {
+                let what = format!("{name} {a:?}/{h:?} ground={ground}");
+                let r = run_on(&task, a, h, ground, 60);
+                assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
+                if optimal.is_some() {
+                    check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
+                } else {
+                    assert_eq!(r.status, Status::Unsolvable, "{what}");
+                }
+            }
+        }
+        if let Some(fd) = &fd {
+            let fd_cost = fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan) as f64);
+            assert_eq!(fd_cost, optimal, "{name}: Fast Downward's optimal cost");
+        }
+    }
+}
+
+#[test]
+fn exists_in_a_condition_is_a_forall_block_and_forall_a_derived_predicate() {
+    let task = load(FORMS, &problem("p", "a b", "(blue b)", "(ready)")).unwrap();
+    let rules = |action: &str| -> Vec<&catplan_core::Rule> {
+        task.problem.rules.iter().filter(|r| task.action_of_rule(&r.name) == Some(action)).collect()
+    };
+    // `light`: the `exists` condition is a block over `?y`; the `forall` one is the negated
+    // auxiliary fact `light-forall-N` (two cases: it holds or it fails), not a block.
+    let light = rules("light");
+    assert_eq!(light.len(), 2, "{light:?}");
+    assert!(light.iter().all(|r| r.blocks().len() == 1), "{light:?}");
+    let schema = &task.problem.schema;
+    let derived: Vec<&str> = task.problem.derived.derivations().iter().map(|d| schema.ob_name(d.ob())).collect();
+    assert!(derived.iter().any(|n| n.starts_with("light_forall")), "{derived:?}");
+    // `tick`: the `or` is two conditional effects with one literal each: 2 x 2 cases.
+    assert_eq!(rules("tick").len(), 4);
+    // `stamp`: the nested `when` conjoins its condition, the `forall` is a block.
+    assert!(rules("stamp").iter().any(|r| r.blocks().len() == 1));
+}
+
+fn assembly() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/ipc/assembly")
+}
+
+#[test]
+fn assembly_problems_import_and_plan_val_valid_plans() {
+    let val = validate_tool();
+    let dir = assembly();
+    for n in ["01", "02", "03"] {
+        let (dp, pp) = (dir.join("domain.pddl"), dir.join(format!("prob{n}.pddl")));
+        let (d, p) = (std::fs::read_to_string(&dp).unwrap(), std::fs::read_to_string(&pp).unwrap());
+        let task = load(&d, &p).unwrap_or_else(|e| panic!("assembly prob{n}: {}", e.render("domain.pddl", &d)));
+        let r = run_on(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, true, 120);
+        assert!(r.solved(), "assembly prob{n}: {:?}", r.status);
+        check_plan(&task, &r, (&dp, &pp), val.as_deref(), &format!("assembly prob{n}"));
+    }
+}
+
+#[test]
+fn the_cat_file_plans_the_same_optimal_costs() {
+    for (name, p, optimal) in hand_made() {
+        let task = load(FORMS, &p).unwrap();
+        let text = catplan_io::pddl::to_cat(&task);
+        let loaded = catplan_lang::load_source("imported.cat", text.as_str());
+        let shown = catplan_lang::render_all(&loaded.sources, &loaded.diagnostics);
+        assert!(!catplan_lang::has_errors(&loaded.diagnostics), "{name}: {shown}\n{text}");
+        let back = catplan_lang::to_plan_problem(&loaded.module, &loaded.module.problems[0]).unwrap();
+        let r = plan(&back, &SearchConfig::new(Algorithm::Astar, HeuristicKind::HMax)).unwrap();
+        assert_eq!(r.cost, optimal, "{name}:\n{text}");
+    }
+}
+
+#[test]
+fn what_stays_out_is_refused_at_its_place() {
+    // An inequality of two parameters beside an `exists` variable: the block would need it.
+    let d = FORMS.replace(
+        "(when (exists (?y - item) (and (blue ?y) (not (= ?y ?x)))) (not (red ?x)))",
+        "(forall (?y - item) (when (and (blue ?y) (not (= ?x ?x))) (not (red ?x))))",
+    );
+    let e = load(&d, &problem("p", "a", "", "(ready)")).expect_err("refused");
+    assert!(e.message.contains("inequalities inside `forall` that name none of its variables"), "{e}");
+    assert!(e.line > 0, "{e}");
+}
