@@ -185,12 +185,13 @@ def spread(items, n):
     return [items[round(i * (len(items) - 1) / (n - 1))] for i in range(n)]
 
 
-def directory_problems(root, per_domain):
-    """Every domain folder under `root` and its problems (`per_domain` of them, spread), in order."""
+def directory_problems(root, per_domain, domains=None):
+    """Every domain folder under `root` (those named in `domains`, if given) and its problems
+    (`per_domain` of them, spread), in order."""
     problems = []
     for d in sorted(os.listdir(root)):
         folder = os.path.join(root, d)
-        if not os.path.isdir(folder):
+        if not os.path.isdir(folder) or (domains is not None and d not in domains):
             continue
         names = sorted((f for f in os.listdir(folder) if f.endswith(".pddl") and not is_domain_name(f)), key=natural_key)
         for f in spread(names, per_domain):
@@ -427,6 +428,7 @@ def main():
     ap.add_argument("--dir", help="a directory of domain folders (as ../shared/benchmarks/ipc) to run as well")
     ap.add_argument("--per-domain", type=int, default=0, help="with --dir: this many problems per domain, spread "
                     "from the first to the last (0: all)")
+    ap.add_argument("--domains", help="with --dir: only these domain folders (comma-separated)")
     ap.add_argument("--catplan", help="the catplan binary for catplan-default (default: build the release one)")
     ap.add_argument("--save-json", help="write every run's record to this file")
     ap.add_argument("--load-json", help="start from the records in this file (their planners are not run again)")
@@ -451,7 +453,8 @@ def main():
     if "taskography" in args.sets:
         problems += taskography_problems(args.taskography, args.taskography_start)
     if args.dir:
-        problems += directory_problems(args.dir, args.per_domain)
+        domains = args.domains.split(",") if args.domains else None
+        problems += directory_problems(args.dir, args.per_domain, domains)
     results, skipped = [], []
     loaded = {}
     if args.load_json:
