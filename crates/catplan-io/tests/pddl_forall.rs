@@ -1,6 +1,6 @@
 //! PDDL `forall` effects (with `when` inside) imported as `forall` blocks of rules
 //! (amalgamated rewriting): a hand-worked domain, and the IPC domains that need them
-//! (`miconic-simpleadl`, `schedule`, `assembly` of `../shared/benchmarks/ipc/`): every
+//! (`miconic-simpleadl`, `schedule` of `../shared/benchmarks/ipc/`): every
 //! problem imports, plans are valid under catplan's replay and VAL, and A* with hmax finds
 //! Fast Downward's optimal costs.
 
@@ -106,9 +106,9 @@ fn a_star_with_hmax_finds_fast_downwards_optimal_costs() {
     }
 }
 
-/// Every problem of the IPC domains with `forall` effects imports (`assembly` also needs
-/// universal and disjunctive preconditions, which this import does not read yet, so it is
-/// checked to refuse those only); the small ones plan, and VAL accepts their plans.
+/// Every problem of the IPC domains with `forall` effects imports; the small ones plan, and
+/// VAL accepts their plans (`assembly`, whose conditional effects have quantified conditions,
+/// is `pddl_when.rs`'s).
 #[test]
 fn ipc_forall_domains_import_and_their_plans_are_valid() {
     let val = validate_tool();
@@ -132,12 +132,6 @@ fn ipc_forall_domains_import_and_their_plans_are_valid() {
                 val_check(val, &dp, &pp, &task.ipc_plan(&r.steps)).unwrap_or_else(|e| panic!("{domain}/{small}: {e}"));
             }
         }
-    }
-    if let Some(dir) = ipc("assembly") {
-        let d = read(&dir.join("domain.pddl"));
-        let p = read(&dir.join("prob01.pddl"));
-        let e = load(&d, &p).expect_err("universal preconditions are not read yet");
-        assert!(e.to_string().contains("universal preconditions"), "{e}");
     }
 }
 

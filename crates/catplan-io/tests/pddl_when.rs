@@ -20,7 +20,8 @@ use std::path::{Path, PathBuf};
 /// predicate); `ring` makes `calm` if no red item is not done (a negated `exists` with a
 /// negative literal inside); `pair` says whether its two items are one (`=`, `(not (= ...))`);
 /// `stamp` has a `forall` as a `when`'s effect; `wash` unpaints an item if another item is
-/// blue (an `exists` with an inequality, deleting).
+/// blue (an `exists` with an inequality, deleting); `copy` makes an item blue if its red
+/// source is blue (an `exists` with an equality).
 const FORMS: &str = "(define (domain forms)
   (:requirements :adl)
   (:types item)
@@ -45,7 +46,9 @@ const FORMS: &str = "(define (domain forms)
       (when (and (red ?x) (big ?x)) (huge ?x))
       (when (red ?x) (forall (?y - item) (when (blue ?y) (near ?x ?y))))))
   (:action wash :parameters (?x - item) :precondition (red ?x)
-    :effect (when (exists (?y - item) (and (blue ?y) (not (= ?y ?x)))) (not (red ?x)))))";
+    :effect (when (exists (?y - item) (and (blue ?y) (not (= ?y ?x)))) (not (red ?x))))
+  (:action copy :parameters (?x ?z - item) :precondition (and (not (red ?x)) (red ?z))
+    :effect (when (exists (?y - item) (and (= ?y ?z) (blue ?y))) (blue ?x))))";
 
 fn problem(name: &str, objects: &str, init: &str, goal: &str) -> String {
     format!("(define (problem t-{name}) (:domain forms) (:objects {objects} - item) (:init {init}) (:goal {goal}))")
@@ -80,6 +83,8 @@ fn hand_made() -> Vec<(&'static str, String, Option<f64>)> {
         ("wash", problem("wash", "a b", "(red a) (blue b)", "(not (red a))"), Some(1.0)),
         // ... and only a itself is blue: a stays red.
         ("wash-self", problem("wash-self", "a", "(red a) (blue a)", "(not (red a))"), None),
+        // An `exists` with an equality: the source must be the blue one: paint b, copy a b.
+        ("copy", problem("copy", "a b c", "(blue b) (red c)", "(blue a)"), Some(2.0)),
     ]
 }
 

@@ -8,7 +8,7 @@
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::forall::NForall;
 use super::lower::Var;
-use super::normalize::{NAtom, NTask, NTerm};
+use super::normalize::{NAtom, NParam, NTask, NTerm};
 use super::translate::{add_fact, add_object, add_object_over, prefix_map, Layout};
 use super::variants::{Proto, MAX_VARIANTS};
 use catplan_core::{homomorphism_extending, CSet, HomOptions, Morphism, ObId, ObSet, Part, Rule, UNDEF};
@@ -54,13 +54,27 @@ pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Ve
         .collect()
 }
 
-/// One block per choice of type for each `either` variable of `f`, over the rule `p`.
+/// One block per choice of type for each `either` variable of `f`, over the rule `p`; the
+/// variables its equalities make other terms are those terms.
 fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String> {
     let n = p.cond.vars.len();
+    let subst = equalities(task, p, f)?;
+    let vars: Vec<&NParam> = f.vars.iter().zip(&subst).filter(|(_, s)| s.is_none()).map(|(v, _)| v).collect();
+    let index: Vec<usize> = subst
+        .iter()
+        .scan(0, |next, s| {
+            Some(if s.is_none() {
+                *next += 1;
+                *next - 1
+            } else {
+                0
+            })
+        })
+        .collect();
     let mut consts: Vec<usize> = Vec::new();
-    let mut term = |t: NTerm| match t {
+    let mut term = |t: NTerm| match subst_of(&subst, t) {
         NTerm::Param(i) => p.param_vars[i],
-        NTerm::Own(k) => n + k,
+        NTerm::Own(k) => n + index[k],
         NTerm::Obj(o) => match p.cond.vars.iter().position(|v| v.constant == Some(o)) {
             Some(v) => v,
             None => {
@@ -68,7 +82,7 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
                     consts.push(o);
                     consts.len() - 1
                 });
-                n + f.vars.len() + j
+                n + vars.len() + j
             }
         },
     };
@@ -82,7 +96,7 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
         neq.push((a.min(b), a.max(b)));
     }
     let mut choices: Vec<Vec<usize>> = vec![Vec::new()];
-    for v in &f.vars {
+    for v in &vars {
         choices = choices
             .iter()
             .flat_map(|c| {
@@ -100,8 +114,7 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
     };
     let mut out = Vec::new();
     for choice in choices {
-        let mut own: Vec<Var> = f
-            .vars
+        let mut own: Vec<Var> = vars
             .iter()
             .zip(&choice)
             .map(|(v, &t)| Var { name: v.name.clone(), types: vec![t], constant: None, span: v.span })
@@ -117,6 +130,64 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
         });
     }
     Ok(out)
+}
+
+/// The term `t` stands for: the term an equality makes it, if it is a variable of the block
+/// that one makes another term.
+fn subst_of(subst: &[Option<NTerm>], t: NTerm) -> NTerm {
+    match t {
+        NTerm::Own(k) => subst[k].unwrap_or(t),
+        other => other,
+    }
+}
+
+/// Per variable of `f`, the term its equalities make it (`None`: it stays a variable of the
+/// block), each a term that stays.
+///
+/// # Errors
+/// An equality between two terms that are not variables of the block, or one that makes a
+/// variable a term that may have another type.
+fn equalities(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<Option<NTerm>>, String> {
+    let mut subst: Vec<Option<NTerm>> = vec![None; f.vars.len()];
+    for &(l, r) in &f.eq {
+        let (l, r) = (resolve(&subst, l), resolve(&subst, r));
+        let (k, t) = match (l, r) {
+            _ if l == r => continue,
+            (NTerm::Own(a), NTerm::Own(b)) if fits(task, p, f, NTerm::Own(b), &f.vars[a].types) => (a, NTerm::Own(b)),
+            (NTerm::Own(k), t) | (t, NTerm::Own(k)) => (k, t),
+            _ => return Err("an equality inside `forall` of two terms that are not its variables".into()),
+        };
+        if !fits(task, p, f, t, &f.vars[k].types) {
+            let v = &f.vars[k].name;
+            return Err(format!("an equality inside `forall` makes `?{v}` a term that may not have its type"));
+        }
+        subst[k] = Some(t);
+    }
+    Ok((0..subst.len()).map(|k| subst[k].map(|t| resolve(&subst, t))).collect())
+}
+
+/// `t` with the substitutions `subst` followed to a term that stays.
+fn resolve(subst: &[Option<NTerm>], mut t: NTerm) -> NTerm {
+    while let NTerm::Own(k) = t {
+        match subst[k] {
+            Some(u) => t = u,
+            None => break,
+        }
+    }
+    t
+}
+
+/// Whether every object the term `t` may be has one of the types `want`.
+fn fits(task: &NTask, p: &Proto, f: &NForall, t: NTerm, want: &[usize]) -> bool {
+    let sub = |have: &[usize]| have.iter().all(|&h| want.iter().any(|&w| task.is_subtype(h, w)));
+    match t {
+        NTerm::Param(i) => sub(&p.cond.vars[p.param_vars[i]].types),
+        NTerm::Own(j) => sub(&f.vars[j].types),
+        NTerm::Obj(o) => {
+            let has = task.closure(&task.objects[o].types);
+            want.iter().any(|&w| has[w])
+        }
+    }
 }
 
 /// Adds the blocks to `rule`, whose variables have the elements `elems` (in its `K`, hence

@@ -22,6 +22,8 @@ pub(crate) struct NForall {
     pub(crate) neg: Vec<NAtom<NTerm>>,
     /// Pairs of terms that must be different objects, one of each a variable of the block.
     pub(crate) neq: Vec<(NTerm, NTerm)>,
+    /// Pairs of terms that must be one object, one of each a variable of the block.
+    pub(crate) eq: Vec<(NTerm, NTerm)>,
     pub(crate) add: Vec<NAtom<NTerm>>,
     pub(crate) del: Vec<NAtom<NTerm>>,
 }
@@ -157,8 +159,8 @@ fn collect<'e>(
     }
 }
 
-/// The condition of a conditional effect inside a `forall`: atoms, negated atoms and
-/// inequalities that name a variable of the block.
+/// The condition of a conditional effect inside a `forall`: atoms, negated atoms, and
+/// equalities and inequalities that name a variable of the block.
 fn literals(
     c: &Ctx<'_>,
     reader: &Reader<'_>,
@@ -167,7 +169,7 @@ fn literals(
     b: &mut NForall,
 ) -> Result<(), PddlError> {
     let refuse = |span: Span| {
-        c.unsupported(span, "conditions of conditional effects other than conjunctions of literals and inequalities")
+        c.unsupported(span, "conditions of conditional effects inside `forall` other than conjunctions of literals")
     };
     match cond {
         Condition::And { parts, .. } => parts.iter().try_for_each(|p| literals(c, reader, p, vars, b)),
@@ -175,6 +177,13 @@ fn literals(
             b.pos.push(reader.atom(a, vars)?);
             Ok(())
         }
+        Condition::Equality { left, right, span } => match (reader.term(left)?, reader.term(right)?) {
+            pair @ ((NTerm::Own(_), _) | (_, NTerm::Own(_))) => {
+                b.eq.push(pair);
+                Ok(())
+            }
+            _ => Err(c.unsupported(*span, "equalities inside `forall` that name none of its variables")),
+        },
         Condition::Not { condition, span } => match condition.as_ref() {
             Condition::Atom(a) => {
                 b.neg.push(reader.atom(a, vars)?);
