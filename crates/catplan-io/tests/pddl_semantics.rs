@@ -213,13 +213,11 @@ fn err(d: &str, p: &str) -> catplan_io::pddl::PddlError {
 const P0: &str = "(define (problem q) (:domain d) (:objects a) (:init) (:goal (and)))";
 
 // Derived predicates, and universal conditions that nest negations (auxiliary derived
-// predicates), import: see `pddl_derived.rs` and `pddl_exists.rs`.
+// predicates), import: see `pddl_derived.rs` and `pddl_exists.rs`; so do nested `when`s,
+// `forall` inside `when` and quantified conditions of `when`: see `pddl_when.rs`.
 #[test]
 fn unsupported_constructs_are_refused_at_their_place() {
     let cases = [
-        ("(:action a :parameters (?x) :effect (when (p ?x) (when (q ?x) (q ?x))))", "nested conditional effects (`when` inside `when`)", (3, 52)),
-        ("(:action a :parameters (?x) :effect (when (or (p ?x) (q ?x)) (q ?x)))", "conditions of conditional effects other than conjunctions of literals", (3, 45)),
-        ("(:action a :parameters (?x) :effect (when (q ?x) (forall (?y) (q ?y))))", "universally quantified effects (`forall`)", (3, 52)),
         ("(:action a :parameters (?x) :precondition (not (and (p ?x) (= ?x ?x))) :effect (q ?x))", "equalities inside a negated `and` or `exists`", (3, 62)),
         ("(:action a :parameters (?x) :effect (increase (fuel) 1))", "numeric effects (numeric fluents)", (3, 39)),
         ("(:action a :parameters (?x) :precondition (> (fuel) 1) :effect (q ?x))", "numeric conditions (numeric fluents)", (3, 45)),
