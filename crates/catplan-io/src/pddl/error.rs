@@ -111,12 +111,12 @@ impl PddlError {
     ///
     /// ```
     /// use catplan_io::pddl::load;
-    /// let domain = "(define (domain d)\n  (:predicates (p))\n  (:action a :effect (when (p) (when (p) (p)))))";
+    /// let domain = "(define (domain d)\n  (:predicates (p)) (:functions (fuel))\n  (:action a :effect (when (p) (increase (fuel) 1))))";
     /// let problem = "(define (problem q) (:domain d) (:init) (:goal (p)))";
     /// let err = load(domain, problem).unwrap_err();
     /// let text = err.render("d.pddl", domain);
-    /// assert!(text.starts_with("d.pddl:3:32: nested conditional effects (`when` inside `when`) are not supported"), "{text}");
-    /// assert!(text.contains("\n  (:action a :effect (when (p) (when (p) (p)))))\n                               ^~~~~~~~~~~~~~\n"), "{text}");
+    /// assert!(text.starts_with("d.pddl:3:32: numeric effects (numeric fluents) are not supported"), "{text}");
+    /// assert!(text.contains("\n  (:action a :effect (when (p) (increase (fuel) 1))))\n                               ^~~~~~~~~~~~~~~~~~~\n"), "{text}");
     /// ```
     pub fn render(&self, file_name: &str, src: &str) -> String {
         if self.line == 0 {
