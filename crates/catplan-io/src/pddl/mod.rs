@@ -1,6 +1,7 @@
 //! PDDL in and out: a STRIPS domain and problem (with typing, `either`, negative
 //! preconditions, equality, constants, `exists` in preconditions and goals, `or`, `imply` and
-//! `forall` in preconditions, and action costs from numbers and static functions) become a catplan
+//! `forall` in preconditions and in the conditions of conditional effects, and action costs
+//! from numbers and static functions) become a catplan
 //! [`Problem`]: types are object types with is-a morphisms to their parents, each predicate a
 //! relation object declared unique (its facts are its elements), each action one or more DPO
 //! rules, the goal a pattern pinned to the goal's objects. Plans come back as IPC plan files
