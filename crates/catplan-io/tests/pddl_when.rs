@@ -216,3 +216,15 @@ fn what_stays_out_is_refused_at_its_place() {
     assert!(e.message.contains("inequalities inside `forall` that name none of its variables"), "{e}");
     assert!(e.line > 0, "{e}");
 }
+
+#[test]
+fn a_condition_with_too_many_disjuncts_is_refused() {
+    let ors: String = (0..7).map(|_| "(or (p ?x) (q ?x))").collect::<Vec<_>>().join(" ");
+    let d = format!(
+        "(define (domain d) (:predicates (p ?x) (q ?x) (r ?x))\n  (:action a :parameters (?x) :precondition (and) :effect (when (and {ors}) (r ?x))))"
+    );
+    let p = "(define (problem q) (:domain d) (:objects a) (:init (p a)) (:goal (r a)))";
+    let e = load(&d, p).expect_err("2^7 disjuncts");
+    assert!(e.message.contains("a condition of a conditional effect of `a` has more than 64 disjuncts"), "{e}");
+    assert_eq!(e.line, 2, "{e}");
+}
