@@ -228,3 +228,33 @@ fn a_condition_with_too_many_disjuncts_is_refused() {
     assert!(e.message.contains("a condition of a conditional effect of `a` has more than 64 disjuncts"), "{e}");
     assert_eq!(e.line, 2, "{e}");
 }
+
+/// Equality with a constant in a `when` condition: going home makes one safe, going anywhere
+/// else unsafe.
+const HOME: &str = "(define (domain home) (:requirements :adl)
+  (:constants home)
+  (:predicates (at ?x) (safe) (visited ?x))
+  (:action go :parameters (?x ?y) :precondition (at ?x)
+    :effect (and (not (at ?x)) (at ?y) (visited ?y)
+      (when (= ?y home) (safe)) (when (not (= ?y home)) (not (safe))))))";
+
+#[test]
+fn equality_with_a_constant_splits_the_rule_cases() {
+    let (val, fd) = (validate_tool(), fast_downward_tool());
+    let p = |init: &str, goal: &str| {
+        format!("(define (problem h) (:domain home) (:objects a b) (:init (at a) {init}) (:goal {goal}))")
+    };
+    // go a b, go b home; and from safety, any step away loses it: go a b.
+    for (prob, optimal) in [(p("", "(and (visited b) (safe))"), 2.0), (p("(safe)", "(not (safe))"), 1.0)] {
+        let task = load(HOME, &prob).unwrap_or_else(|e| panic!("{}", e.render("home.pddl", HOME)));
+        let (dp, pp) = files(HOME, &prob);
+        for ground in [true, false] {
+            let r = run_on(&task, Algorithm::Bfs, HeuristicKind::Blind, ground, 60);
+            assert_eq!(r.cost, Some(optimal), "{prob} ground={ground}: {:?}", r.status);
+            check_plan(&task, &r, (&dp, &pp), val.as_deref(), &prob);
+        }
+        if let Some(fd) = &fd {
+            assert_eq!(fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan) as f64), Some(optimal), "{prob}");
+        }
+    }
+}
