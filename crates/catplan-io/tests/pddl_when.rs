@@ -21,13 +21,15 @@ use std::path::{Path, PathBuf};
 /// negative literal inside); `pair` says whether its two items are one (`=`, `(not (= ...))`);
 /// `stamp` has a `forall` as a `when`'s effect; `wash` unpaints an item if another item is
 /// blue (an `exists` with an inequality, deleting); `copy` makes an item blue if its red
-/// source is blue (an `exists` with an equality).
+/// source is blue (an `exists` with an equality); `mark` has (in)equalities of its
+/// parameters inside a `forall` block's condition.
 const FORMS: &str = "(define (domain forms)
   (:requirements :adl)
   (:types item)
   (:predicates (red ?x - item) (blue ?x - item) (big ?x - item) (seen ?x - item) (done ?x - item)
     (checked ?x - item) (ok ?x - item) (lit) (ready) (all-done) (calm) (rang)
-    (self ?x - item) (linked ?x ?y - item) (huge ?x - item) (near ?x ?y - item) (stamped ?x - item))
+    (self ?x - item) (linked ?x ?y - item) (huge ?x - item) (near ?x ?y - item) (stamped ?x - item)
+    (tagged ?x ?y - item) (twin ?x - item))
   (:action paint :parameters (?x - item) :precondition (not (red ?x)) :effect (red ?x))
   (:action tick :parameters (?x - item) :precondition (not (seen ?x))
     :effect (and (seen ?x) (when (or (red ?x) (blue ?x)) (done ?x))))
@@ -48,7 +50,10 @@ const FORMS: &str = "(define (domain forms)
   (:action wash :parameters (?x - item) :precondition (red ?x)
     :effect (when (exists (?y - item) (and (blue ?y) (not (= ?y ?x)))) (not (red ?x))))
   (:action copy :parameters (?x ?z - item) :precondition (and (not (red ?x)) (red ?z))
-    :effect (when (exists (?y - item) (and (= ?y ?z) (blue ?y))) (blue ?x))))";
+    :effect (when (exists (?y - item) (and (= ?y ?z) (blue ?y))) (blue ?x)))
+  (:action mark :parameters (?x ?z - item) :precondition (and)
+    :effect (forall (?y - item) (and (when (and (blue ?y) (not (= ?x ?z))) (tagged ?x ?y))
+                                      (when (and (blue ?y) (= ?x ?z)) (twin ?y))))))";
 
 fn problem(name: &str, objects: &str, init: &str, goal: &str) -> String {
     format!("(define (problem t-{name}) (:domain forms) (:objects {objects} - item) (:init {init}) (:goal {goal}))")
@@ -85,6 +90,12 @@ fn hand_made() -> Vec<(&'static str, String, Option<f64>)> {
         ("wash-self", problem("wash-self", "a", "(red a) (blue a)", "(not (red a))"), None),
         // An `exists` with an equality: the source must be the blue one: paint b, copy a b.
         ("copy", problem("copy", "a b c", "(blue b) (red c)", "(blue a)"), Some(2.0)),
+        // Inequality of parameters in a block: mark a b.
+        ("mark-apart", problem("mark-apart", "a b", "(blue b)", "(tagged a b)"), Some(1.0)),
+        // ... which needs a second item.
+        ("mark-alone", problem("mark-alone", "a", "(blue a)", "(tagged a a)"), None),
+        // Equality of parameters in a block: mark a a.
+        ("mark-same", problem("mark-same", "a b", "(blue b)", "(twin b)"), Some(1.0)),
     ]
 }
 
@@ -193,7 +204,16 @@ fn assembly_problems_import_and_plan_val_valid_plans() {
 
 #[test]
 fn the_cat_file_plans_the_same_optimal_costs() {
+    // The `.cat` language keeps a block's generators apart from the rule's on a table the rule
+    // is monic on, as `mark_2` is for `?x` and `?z` (PDDL.md, "`.cat` files"): its file lets
+    // `?y` be neither, and says so in a comment.
+    let approximate = ["mark-apart", "mark-alone"];
     for (name, p, optimal) in hand_made() {
+        if approximate.contains(&name) {
+            let text = catplan_io::pddl::to_cat(&load(FORMS, &p).unwrap());
+            assert!(text.contains("# note: this block's generators are distinct from the rule's"), "{name}:\n{text}");
+            continue;
+        }
         let task = load(FORMS, &p).unwrap();
         let text = catplan_io::pddl::to_cat(&task);
         let loaded = catplan_lang::load_source("imported.cat", text.as_str());
@@ -206,15 +226,14 @@ fn the_cat_file_plans_the_same_optimal_costs() {
 }
 
 #[test]
-fn what_stays_out_is_refused_at_its_place() {
-    // An inequality of two parameters beside an `exists` variable: the block would need it.
-    let d = FORMS.replace(
-        "(when (exists (?y - item) (and (blue ?y) (not (= ?y ?x)))) (not (red ?x)))",
-        "(forall (?y - item) (when (and (blue ?y) (not (= ?x ?x))) (not (red ?x))))",
-    );
-    let e = load(&d, &problem("p", "a", "", "(ready)")).expect_err("refused");
-    assert!(e.message.contains("inequalities inside `forall` that name none of its variables"), "{e}");
-    assert!(e.line > 0, "{e}");
+fn an_equality_the_rule_cases_do_not_decide_is_refused_at_its_place() {
+    // `?y` is `?x` and `?z`: whether `?x` and `?z` are one object is no case of the rule.
+    let d = "(define (domain d) (:requirements :adl) (:predicates (p ?x))
+  (:action a :parameters (?x ?z) :precondition (and)
+    :effect (forall (?y) (when (and (= ?y ?x) (= ?y ?z)) (p ?y)))))";
+    let e = load(d, "(define (problem q) (:domain d) (:objects o) (:init) (:goal (p o)))").expect_err("refused");
+    assert!(e.message.contains("which the action's cases do not decide"), "{e}");
+    assert_eq!(e.line, 2, "{e}");
 }
 
 #[test]

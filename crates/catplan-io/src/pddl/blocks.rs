@@ -7,7 +7,7 @@
 
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::forall::NForall;
-use super::lower::Var;
+use super::lower::{could_coincide, Compat, Var};
 use super::normalize::{NAtom, NParam, NTask, NTerm};
 use super::translate::{add_fact, add_object, add_object_over, prefix_map, Layout};
 use super::variants::{Proto, MAX_VARIANTS};
@@ -36,7 +36,12 @@ impl BlockProto {
 }
 
 /// The blocks of each rule, in the order of `protos`.
-pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Vec<Vec<BlockProto>>, PddlError> {
+pub(crate) fn lower_all(
+    task: &NTask,
+    compat: &Compat,
+    protos: &[Proto],
+    dsrc: &str,
+) -> Result<Vec<Vec<BlockProto>>, PddlError> {
     protos
         .iter()
         .map(|p| {
@@ -44,7 +49,7 @@ pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Ve
             let err = |msg: String| PddlError::at(PddlErrorKind::Unsupported, PddlFile::Domain, dsrc, a.span, msg);
             let mut out = Vec::new();
             for f in &a.forall {
-                out.extend(lower(task, p, f).map_err(err)?);
+                out.extend(lower(task, compat, p, f).map_err(err)?);
                 if out.len() > MAX_VARIANTS {
                     return Err(err(format!("action `{}` needs more than {MAX_VARIANTS} forall blocks", a.name)));
                 }
@@ -55,10 +60,24 @@ pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Ve
 }
 
 /// One block per choice of type for each `either` variable of `f`, over the rule `p`; the
-/// variables its equalities make other terms are those terms.
-fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String> {
+/// variables its equalities make other terms are those terms, and its equalities and
+/// inequalities of the rule's terms are decided by the rule (none where one fails).
+fn lower(task: &NTask, compat: &Compat, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String> {
     let n = p.cond.vars.len();
-    let subst = equalities(task, p, f)?;
+    let Some(subst) = equalities(task, compat, p, f)? else { return Ok(Vec::new()) };
+    let mut own_neq = Vec::new();
+    for &(l, r) in &f.neq {
+        let (l, r) = (subst_of(&subst, l), subst_of(&subst, r));
+        if matches!(l, NTerm::Own(_)) || matches!(r, NTerm::Own(_)) {
+            own_neq.push((l, r));
+            continue;
+        }
+        match one_object(task, compat, p, l, r) {
+            Some(false) => {}
+            Some(true) => return Ok(Vec::new()),
+            None => return Err(UNDECIDED.into()),
+        }
+    }
     let vars: Vec<&NParam> = f.vars.iter().zip(&subst).filter(|(_, s)| s.is_none()).map(|(v, _)| v).collect();
     let index: Vec<usize> = subst
         .iter()
@@ -91,7 +110,7 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
     };
     let (pos, neg, add, del) = (atoms(&f.pos), atoms(&f.neg), atoms(&f.add), atoms(&f.del));
     let mut neq = Vec::new();
-    for &(l, r) in &f.neq {
+    for &(l, r) in &own_neq {
         let (a, b) = (term(l), term(r));
         neq.push((a.min(b), a.max(b)));
     }
@@ -141,13 +160,36 @@ fn subst_of(subst: &[Option<NTerm>], t: NTerm) -> NTerm {
     }
 }
 
+/// Why a block cannot be lowered: a condition on the rule's terms that its cases leave open.
+const UNDECIDED: &str =
+    "an equality or inequality inside `forall` of terms that are not its variables, which the action's cases do not decide";
+
+/// Whether the terms `l` and `r` of rule `p` (neither a block's variable) are one object in
+/// every match of `p` (`Some(true)`), in none (`Some(false)`), or may be either (`None`).
+fn one_object(task: &NTask, compat: &Compat, p: &Proto, l: NTerm, r: NTerm) -> Option<bool> {
+    let var = |t: NTerm| match t {
+        NTerm::Param(i) => Some(p.param_vars[i]),
+        NTerm::Obj(o) => p.cond.vars.iter().position(|v| v.constant == Some(o)),
+        NTerm::Own(_) => None,
+    };
+    let (a, b) = (var(l)?, var(r)?);
+    let (va, vb) = (&p.cond.vars[a], &p.cond.vars[b]);
+    if a == b {
+        Some(true)
+    } else if !could_coincide(task, compat, va, vb) || p.cond.neq.contains(&(a.min(b), a.max(b))) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
 /// Per variable of `f`, the term its equalities make it (`None`: it stays a variable of the
-/// block), each a term that stays.
+/// block), each a term that stays; `None` where an equality of the rule's terms fails.
 ///
 /// # Errors
-/// An equality between two terms that are not variables of the block, or one that makes a
-/// variable a term that may have another type.
-fn equalities(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<Option<NTerm>>, String> {
+/// An equality of the rule's terms that the rule leaves open, or one that makes a variable a
+/// term that may have another type.
+fn equalities(task: &NTask, compat: &Compat, p: &Proto, f: &NForall) -> Result<Option<Vec<Option<NTerm>>>, String> {
     let mut subst: Vec<Option<NTerm>> = vec![None; f.vars.len()];
     for &(l, r) in &f.eq {
         let (l, r) = (resolve(&subst, l), resolve(&subst, r));
@@ -155,7 +197,11 @@ fn equalities(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<Option<NTerm>>
             _ if l == r => continue,
             (NTerm::Own(a), NTerm::Own(b)) if fits(task, p, f, NTerm::Own(b), &f.vars[a].types) => (a, NTerm::Own(b)),
             (NTerm::Own(k), t) | (t, NTerm::Own(k)) => (k, t),
-            _ => return Err("an equality inside `forall` of two terms that are not its variables".into()),
+            _ => match one_object(task, compat, p, l, r) {
+                Some(true) => continue,
+                Some(false) => return Ok(None),
+                None => return Err(UNDECIDED.into()),
+            },
         };
         if !fits(task, p, f, t, &f.vars[k].types) {
             let v = &f.vars[k].name;
@@ -163,7 +209,7 @@ fn equalities(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<Option<NTerm>>
         }
         subst[k] = Some(t);
     }
-    Ok((0..subst.len()).map(|k| subst[k].map(|t| resolve(&subst, t))).collect())
+    Ok(Some((0..subst.len()).map(|k| subst[k].map(|t| resolve(&subst, t))).collect()))
 }
 
 /// `t` with the substitutions `subst` followed to a term that stays.

@@ -75,7 +75,7 @@ pub(crate) fn write(t: &PddlTask) -> String {
     w.out
 }
 
-impl Writer<'_> {
+impl<'a> Writer<'a> {
     fn hom(&self, h: HomId) -> &str {
         &self.t.problem.schema.hom(h).name
     }
@@ -501,8 +501,16 @@ impl Writer<'_> {
             self.line(1, "}");
         }
         self.rule_forbids(&p.cond, &vars, &mut names, unit.as_deref());
+        let monic = self.monic_obs(r);
         for b in &r.blocks {
             self.forall(b, &vars, &mut names, unit.as_deref());
+            let layout = &self.t.layout;
+            let apart = b.own.iter().any(|v| {
+                v.constant.is_none() && v.types.iter().any(|&t| layout.type_ob[t].is_some_and(|o| monic.contains(&o)))
+            });
+            if apart {
+                self.line(1, "# note: this block's generators are distinct from the rule's on the tables the rule is monic on; the import lets them coincide");
+            }
         }
         self.matching(r);
     }
@@ -641,15 +649,25 @@ impl Writer<'_> {
     }
 
     /// Matches need not be injective, except where an inequality says so.
+    /// The core rule `r` was translated into.
+    fn core_rule(&self, r: &RuleInfo) -> &'a catplan_core::Rule {
+        let axioms = self.t.problem.derived.derivations().iter().map(|d| d.rule());
+        self.t.problem.rules.iter().chain(axioms).find(|x| x.name == r.name).expect("a rule of the problem")
+    }
+
+    /// The object types rule `r` matches injectively.
+    fn monic_obs(&self, r: &RuleInfo) -> Vec<catplan_core::ObId> {
+        match &self.core_rule(r).monic {
+            ObSet::Some(v) => v.clone(),
+            ObSet::All => self.t.problem.schema.obs().collect(),
+            ObSet::None => Vec::new(),
+        }
+    }
+
     fn matching(&mut self, r: &RuleInfo) {
         let schema = self.t.problem.schema.clone();
-        let axioms = self.t.problem.derived.derivations().iter().map(|d| d.rule());
-        let rule = self.t.problem.rules.iter().chain(axioms).find(|x| x.name == r.name).expect("a rule of the problem");
-        let monic: Vec<catplan_core::ObId> = match &rule.monic {
-            ObSet::Some(v) => v.clone(),
-            ObSet::All => schema.obs().collect(),
-            ObSet::None => Vec::new(),
-        };
+        let rule = self.core_rule(r);
+        let monic = self.monic_obs(r);
         let loose: Vec<&str> = schema.obs().filter(|o| !monic.contains(o)).map(|o| schema.ob_name(o)).collect();
         for chunk in loose.chunks(8) {
             self.line(1, &format!("nonmonic {}", chunk.join(", ")));

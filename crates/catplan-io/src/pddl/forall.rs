@@ -20,9 +20,9 @@ pub(crate) struct NForall {
     pub(crate) vars: Vec<NParam>,
     pub(crate) pos: Vec<NAtom<NTerm>>,
     pub(crate) neg: Vec<NAtom<NTerm>>,
-    /// Pairs of terms that must be different objects, one of each a variable of the block.
+    /// Pairs of terms that must be different objects.
     pub(crate) neq: Vec<(NTerm, NTerm)>,
-    /// Pairs of terms that must be one object, one of each a variable of the block.
+    /// Pairs of terms that must be one object.
     pub(crate) eq: Vec<(NTerm, NTerm)>,
     pub(crate) add: Vec<NAtom<NTerm>>,
     pub(crate) del: Vec<NAtom<NTerm>>,
@@ -57,6 +57,21 @@ fn without_foralls<'a>(e: &'a Effect, out: &mut Vec<&'a Effect>) -> Effect {
         }
         other => other.clone(),
     }
+}
+
+/// The pairs of terms, none a variable of the block, whose equality a block's condition
+/// names: the action's rules are split by whether each pair is one object
+/// (`blocks.rs` then keeps the block where its condition may hold).
+pub(crate) fn rule_pairs(blocks: &[NForall]) -> Vec<(NTerm, NTerm)> {
+    let own = |t: &NTerm| matches!(t, NTerm::Own(_));
+    let mut out: Vec<(NTerm, NTerm)> = Vec::new();
+    for &(l, r) in blocks.iter().flat_map(|b| b.eq.iter().chain(&b.neq)) {
+        let pair = (l.min(r), l.max(r));
+        if !own(&l) && !own(&r) && l != r && !out.contains(&pair) {
+            out.push(pair);
+        }
+    }
+    out
 }
 
 /// The blocks of the `forall` effects `foralls` of an action read by `reader`.
@@ -177,27 +192,18 @@ fn literals(
             b.pos.push(reader.atom(a, vars)?);
             Ok(())
         }
-        Condition::Equality { left, right, span } => match (reader.term(left)?, reader.term(right)?) {
-            pair @ ((NTerm::Own(_), _) | (_, NTerm::Own(_))) => {
-                b.eq.push(pair);
-                Ok(())
-            }
-            _ => Err(c.unsupported(*span, "equalities inside `forall` that name none of its variables")),
-        },
+        Condition::Equality { left, right, .. } => {
+            b.eq.push((reader.term(left)?, reader.term(right)?));
+            Ok(())
+        }
         Condition::Not { condition, span } => match condition.as_ref() {
             Condition::Atom(a) => {
                 b.neg.push(reader.atom(a, vars)?);
                 Ok(())
             }
-            Condition::Equality { left, right, span } => {
-                let (l, r) = (reader.term(left)?, reader.term(right)?);
-                match (l, r) {
-                    (NTerm::Own(_), _) | (_, NTerm::Own(_)) => {
-                        b.neq.push((l, r));
-                        Ok(())
-                    }
-                    _ => Err(c.unsupported(*span, "inequalities inside `forall` that name none of its variables")),
-                }
+            Condition::Equality { left, right, .. } => {
+                b.neq.push((reader.term(left)?, reader.term(right)?));
+                Ok(())
             }
             _ => Err(refuse(*span)),
         },

@@ -108,7 +108,7 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
     let compat = lower::Compat::new(&task);
     let protos = variants::all_protos(&task, &compat, domain_src)?;
     let goal = lower::goal_proto(&task, &compat, problem_src)?;
-    let blocks = blocks::lower_all(&task, &protos, domain_src)?;
+    let blocks = blocks::lower_all(&task, &compat, &protos, domain_src)?;
     let t = translate::translate(&task, protos, blocks, goal.as_ref(), options.identify_objects).map_err(|e| {
         let span = d.derived.first().map_or(d.span, |r| r.span);
         PddlError::at(PddlErrorKind::Unsupported, PddlFile::Domain, domain_src, span, e.to_string())

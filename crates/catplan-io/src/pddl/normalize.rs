@@ -459,6 +459,10 @@ fn read_action(
     let split = a.effect.as_ref().map(super::forall::split);
     if let Some((e, foralls)) = &split {
         forall = super::forall::read_all(dc, &mut reader, foralls)?;
+        // Rule cases for the equalities of rule terms in blocks' conditions.
+        when.extend(
+            super::forall::rule_pairs(&forall).into_iter().map(|pair| NWhen { eq: vec![pair], ..NWhen::default() }),
+        );
         let (mut effs, mut whens) = (Vec::new(), Vec::new());
         flatten_effect(dc, e, &mut effs, &mut cost, Some(&mut whens))?;
         (add, del) = effect_atoms(&reader, &effs)?;
