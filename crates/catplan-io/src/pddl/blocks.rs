@@ -7,8 +7,8 @@
 
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::forall::NForall;
-use super::lower::Var;
-use super::normalize::{NAtom, NTask, NTerm};
+use super::lower::{could_coincide, Compat, Var};
+use super::normalize::{NAtom, NParam, NTask, NTerm};
 use super::translate::{add_fact, add_object, add_object_over, prefix_map, Layout};
 use super::variants::{Proto, MAX_VARIANTS};
 use catplan_core::{homomorphism_extending, CSet, HomOptions, Morphism, ObId, ObSet, Part, Rule, UNDEF};
@@ -36,7 +36,12 @@ impl BlockProto {
 }
 
 /// The blocks of each rule, in the order of `protos`.
-pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Vec<Vec<BlockProto>>, PddlError> {
+pub(crate) fn lower_all(
+    task: &NTask,
+    compat: &Compat,
+    protos: &[Proto],
+    dsrc: &str,
+) -> Result<Vec<Vec<BlockProto>>, PddlError> {
     protos
         .iter()
         .map(|p| {
@@ -44,7 +49,7 @@ pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Ve
             let err = |msg: String| PddlError::at(PddlErrorKind::Unsupported, PddlFile::Domain, dsrc, a.span, msg);
             let mut out = Vec::new();
             for f in &a.forall {
-                out.extend(lower(task, p, f).map_err(err)?);
+                out.extend(lower(task, compat, p, f).map_err(err)?);
                 if out.len() > MAX_VARIANTS {
                     return Err(err(format!("action `{}` needs more than {MAX_VARIANTS} forall blocks", a.name)));
                 }
@@ -54,13 +59,41 @@ pub(crate) fn lower_all(task: &NTask, protos: &[Proto], dsrc: &str) -> Result<Ve
         .collect()
 }
 
-/// One block per choice of type for each `either` variable of `f`, over the rule `p`.
-fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String> {
+/// One block per choice of type for each `either` variable of `f`, over the rule `p`; the
+/// variables its equalities make other terms are those terms, and its equalities and
+/// inequalities of the rule's terms are decided by the rule (none where one fails).
+fn lower(task: &NTask, compat: &Compat, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String> {
     let n = p.cond.vars.len();
+    let Some(subst) = equalities(task, compat, p, f)? else { return Ok(Vec::new()) };
+    let mut own_neq = Vec::new();
+    for &(l, r) in &f.neq {
+        let (l, r) = (subst_of(&subst, l), subst_of(&subst, r));
+        if matches!(l, NTerm::Own(_)) || matches!(r, NTerm::Own(_)) {
+            own_neq.push((l, r));
+            continue;
+        }
+        match one_object(task, compat, p, l, r) {
+            Some(false) => {}
+            Some(true) => return Ok(Vec::new()),
+            None => return Err(UNDECIDED.into()),
+        }
+    }
+    let vars: Vec<&NParam> = f.vars.iter().zip(&subst).filter(|(_, s)| s.is_none()).map(|(v, _)| v).collect();
+    let index: Vec<usize> = subst
+        .iter()
+        .scan(0, |next, s| {
+            Some(if s.is_none() {
+                *next += 1;
+                *next - 1
+            } else {
+                0
+            })
+        })
+        .collect();
     let mut consts: Vec<usize> = Vec::new();
-    let mut term = |t: NTerm| match t {
+    let mut term = |t: NTerm| match subst_of(&subst, t) {
         NTerm::Param(i) => p.param_vars[i],
-        NTerm::Own(k) => n + k,
+        NTerm::Own(k) => n + index[k],
         NTerm::Obj(o) => match p.cond.vars.iter().position(|v| v.constant == Some(o)) {
             Some(v) => v,
             None => {
@@ -68,7 +101,7 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
                     consts.push(o);
                     consts.len() - 1
                 });
-                n + f.vars.len() + j
+                n + vars.len() + j
             }
         },
     };
@@ -77,12 +110,12 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
     };
     let (pos, neg, add, del) = (atoms(&f.pos), atoms(&f.neg), atoms(&f.add), atoms(&f.del));
     let mut neq = Vec::new();
-    for &(l, r) in &f.neq {
+    for &(l, r) in &own_neq {
         let (a, b) = (term(l), term(r));
         neq.push((a.min(b), a.max(b)));
     }
     let mut choices: Vec<Vec<usize>> = vec![Vec::new()];
-    for v in &f.vars {
+    for v in &vars {
         choices = choices
             .iter()
             .flat_map(|c| {
@@ -100,8 +133,7 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
     };
     let mut out = Vec::new();
     for choice in choices {
-        let mut own: Vec<Var> = f
-            .vars
+        let mut own: Vec<Var> = vars
             .iter()
             .zip(&choice)
             .map(|(v, &t)| Var { name: v.name.clone(), types: vec![t], constant: None, span: v.span })
@@ -117,6 +149,91 @@ fn lower(task: &NTask, p: &Proto, f: &NForall) -> Result<Vec<BlockProto>, String
         });
     }
     Ok(out)
+}
+
+/// The term `t` stands for: the term an equality makes it, if it is a variable of the block
+/// that one makes another term.
+fn subst_of(subst: &[Option<NTerm>], t: NTerm) -> NTerm {
+    match t {
+        NTerm::Own(k) => subst[k].unwrap_or(t),
+        other => other,
+    }
+}
+
+/// Why a block cannot be lowered: a condition on the rule's terms that its cases leave open.
+const UNDECIDED: &str =
+    "an equality or inequality inside `forall` of terms that are not its variables, which the action's cases do not decide";
+
+/// Whether the terms `l` and `r` of rule `p` (neither a block's variable) are one object in
+/// every match of `p` (`Some(true)`), in none (`Some(false)`), or may be either (`None`).
+fn one_object(task: &NTask, compat: &Compat, p: &Proto, l: NTerm, r: NTerm) -> Option<bool> {
+    let var = |t: NTerm| match t {
+        NTerm::Param(i) => Some(p.param_vars[i]),
+        NTerm::Obj(o) => p.cond.vars.iter().position(|v| v.constant == Some(o)),
+        NTerm::Own(_) => None,
+    };
+    let (a, b) = (var(l)?, var(r)?);
+    let (va, vb) = (&p.cond.vars[a], &p.cond.vars[b]);
+    if a == b {
+        Some(true)
+    } else if !could_coincide(task, compat, va, vb) || p.cond.neq.contains(&(a.min(b), a.max(b))) {
+        Some(false)
+    } else {
+        None
+    }
+}
+
+/// Per variable of `f`, the term its equalities make it (`None`: it stays a variable of the
+/// block), each a term that stays; `None` where an equality of the rule's terms fails.
+///
+/// # Errors
+/// An equality of the rule's terms that the rule leaves open, or one that makes a variable a
+/// term that may have another type.
+fn equalities(task: &NTask, compat: &Compat, p: &Proto, f: &NForall) -> Result<Option<Vec<Option<NTerm>>>, String> {
+    let mut subst: Vec<Option<NTerm>> = vec![None; f.vars.len()];
+    for &(l, r) in &f.eq {
+        let (l, r) = (resolve(&subst, l), resolve(&subst, r));
+        let (k, t) = match (l, r) {
+            _ if l == r => continue,
+            (NTerm::Own(a), NTerm::Own(b)) if fits(task, p, f, NTerm::Own(b), &f.vars[a].types) => (a, NTerm::Own(b)),
+            (NTerm::Own(k), t) | (t, NTerm::Own(k)) => (k, t),
+            _ => match one_object(task, compat, p, l, r) {
+                Some(true) => continue,
+                Some(false) => return Ok(None),
+                None => return Err(UNDECIDED.into()),
+            },
+        };
+        if !fits(task, p, f, t, &f.vars[k].types) {
+            let v = &f.vars[k].name;
+            return Err(format!("an equality inside `forall` makes `?{v}` a term that may not have its type"));
+        }
+        subst[k] = Some(t);
+    }
+    Ok(Some((0..subst.len()).map(|k| subst[k].map(|t| resolve(&subst, t))).collect()))
+}
+
+/// `t` with the substitutions `subst` followed to a term that stays.
+fn resolve(subst: &[Option<NTerm>], mut t: NTerm) -> NTerm {
+    while let NTerm::Own(k) = t {
+        match subst[k] {
+            Some(u) => t = u,
+            None => break,
+        }
+    }
+    t
+}
+
+/// Whether every object the term `t` may be has one of the types `want`.
+fn fits(task: &NTask, p: &Proto, f: &NForall, t: NTerm, want: &[usize]) -> bool {
+    let sub = |have: &[usize]| have.iter().all(|&h| want.iter().any(|&w| task.is_subtype(h, w)));
+    match t {
+        NTerm::Param(i) => sub(&p.cond.vars[p.param_vars[i]].types),
+        NTerm::Own(j) => sub(&f.vars[j].types),
+        NTerm::Obj(o) => {
+            let has = task.closure(&task.objects[o].types);
+            want.iter().any(|&w| has[w])
+        }
+    }
 }
 
 /// Adds the blocks to `rule`, whose variables have the elements `elems` (in its `K`, hence

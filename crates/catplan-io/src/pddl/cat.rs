@@ -42,6 +42,11 @@ struct Gens {
 }
 
 impl Gens {
+    /// Whether it has an element of type `t`.
+    fn reaches(&self, w: &Writer<'_>, t: usize) -> bool {
+        self.bottoms.iter().any(|(_, b)| isa_path(&w.t.task, &w.t.layout.isa, *b, t).is_some())
+    }
+
     /// The path to the element of type `t`.
     fn path(&self, w: &Writer<'_>, t: usize) -> String {
         for (g, b) in &self.bottoms {
@@ -70,7 +75,7 @@ pub(crate) fn write(t: &PddlTask) -> String {
     w.out
 }
 
-impl Writer<'_> {
+impl<'a> Writer<'a> {
     fn hom(&self, h: HomId) -> &str {
         &self.t.problem.schema.hom(h).name
     }
@@ -496,15 +501,23 @@ impl Writer<'_> {
             self.line(1, "}");
         }
         self.rule_forbids(&p.cond, &vars, &mut names, unit.as_deref());
+        let monic = self.monic_obs(r);
         for b in &r.blocks {
             self.forall(b, &vars, &mut names, unit.as_deref());
+            let layout = &self.t.layout;
+            let apart = b.own.iter().any(|v| {
+                v.constant.is_none() && v.types.iter().any(|&t| layout.type_ob[t].is_some_and(|o| monic.contains(&o)))
+            });
+            if apart {
+                self.line(1, "# note: this block's generators are distinct from the rule's on the tables the rule is monic on; the import lets them coincide");
+            }
         }
         self.matching(r);
     }
 
     /// A `forall` block: its own variables and constants (with markers) and kept condition
-    /// facts, its deleted and added facts, a `forbid` per negated atom and per inequality with
-    /// a constant.
+    /// facts, its deleted and added facts, a `forbid` per negated atom and per inequality (with
+    /// a constant: its marker on the variable; of two variables: the equation between them).
     fn forall(&mut self, b: &BlockProto, vars: &[Gens], names: &mut Names, unit: Option<&str>) {
         let layout = &self.t.layout;
         let schema = self.t.problem.schema.clone();
@@ -558,7 +571,10 @@ impl Writer<'_> {
                 (_, Some(c)) => (lo, c),
                 (Some(c), None) => (hi, c),
                 (None, None) => {
-                    self.line(2, "# note: an inequality between two variables of this block is not written (the import checks it)");
+                    match self.same(&all[lo], &all[hi]) {
+                        Some((l, r)) => self.line(2, &format!("forbid {{ {l} = {r} }}")),
+                        None => self.line(2, "# note: an inequality between two variables of this block is not written (the import checks it)"),
+                    }
                     continue;
                 }
             };
@@ -573,6 +589,13 @@ impl Writer<'_> {
             self.line(2, &line);
         }
         self.line(1, "}");
+    }
+
+    /// The two sides of an equation that makes the variables `a` and `b` one object: their
+    /// paths to a table both have an element in (`None` if there is none).
+    fn same(&self, a: &Gens, b: &Gens) -> Option<(String, String)> {
+        let t = self.t.layout.kept_order.iter().copied().find(|&t| a.reaches(self, t) && b.reaches(self, t))?;
+        Some((a.path(self, t), b.path(self, t)))
     }
 
     /// The `keep` block: the variables (with the markers of constants) and the kept facts.
@@ -626,15 +649,25 @@ impl Writer<'_> {
     }
 
     /// Matches need not be injective, except where an inequality says so.
+    /// The core rule `r` was translated into.
+    fn core_rule(&self, r: &RuleInfo) -> &'a catplan_core::Rule {
+        let axioms = self.t.problem.derived.derivations().iter().map(|d| d.rule());
+        self.t.problem.rules.iter().chain(axioms).find(|x| x.name == r.name).expect("a rule of the problem")
+    }
+
+    /// The object types rule `r` matches injectively.
+    fn monic_obs(&self, r: &RuleInfo) -> Vec<catplan_core::ObId> {
+        match &self.core_rule(r).monic {
+            ObSet::Some(v) => v.clone(),
+            ObSet::All => self.t.problem.schema.obs().collect(),
+            ObSet::None => Vec::new(),
+        }
+    }
+
     fn matching(&mut self, r: &RuleInfo) {
         let schema = self.t.problem.schema.clone();
-        let axioms = self.t.problem.derived.derivations().iter().map(|d| d.rule());
-        let rule = self.t.problem.rules.iter().chain(axioms).find(|x| x.name == r.name).expect("a rule of the problem");
-        let monic: Vec<catplan_core::ObId> = match &rule.monic {
-            ObSet::Some(v) => v.clone(),
-            ObSet::All => schema.obs().collect(),
-            ObSet::None => Vec::new(),
-        };
+        let rule = self.core_rule(r);
+        let monic = self.monic_obs(r);
         let loose: Vec<&str> = schema.obs().filter(|o| !monic.contains(o)).map(|o| schema.ob_name(o)).collect();
         for chunk in loose.chunks(8) {
             self.line(1, &format!("nonmonic {}", chunk.join(", ")));

@@ -1,6 +1,7 @@
 //! PDDL in and out: a STRIPS domain and problem (with typing, `either`, negative
 //! preconditions, equality, constants, `exists` in preconditions and goals, `or`, `imply` and
-//! `forall` in preconditions, and action costs from numbers and static functions) become a catplan
+//! `forall` in preconditions and in the conditions of conditional effects, and action costs
+//! from numbers and static functions) become a catplan
 //! [`Problem`]: types are object types with is-a morphisms to their parents, each predicate a
 //! relation object declared unique (its facts are its elements), each action one or more DPO
 //! rules, the goal a pattern pinned to the goal's objects. Plans come back as IPC plan files
@@ -37,8 +38,10 @@ mod functions;
 mod lower;
 pub(crate) mod names;
 mod normalize;
+mod rename;
 mod translate;
 mod variants;
+mod when;
 
 pub use error::{PddlError, PddlErrorKind, PddlFile};
 pub use export::export;
@@ -100,11 +103,12 @@ pub fn load_with(domain_src: &str, problem_src: &str, options: &LoadOptions) -> 
     let d = catplan_pddl::parse_domain(domain_src).map_err(|e| PddlError::syntax(PddlFile::Domain, e))?;
     let p = catplan_pddl::parse_problem(problem_src).map_err(|e| PddlError::syntax(PddlFile::Problem, e))?;
     let (d, p) = axioms::lift_universals(&d, &p);
+    let d = when::split(&d, &normalize::Ctx { file: PddlFile::Domain, src: domain_src })?;
     let task = normalize::normalize(&d, domain_src, &p, problem_src)?;
     let compat = lower::Compat::new(&task);
     let protos = variants::all_protos(&task, &compat, domain_src)?;
     let goal = lower::goal_proto(&task, &compat, problem_src)?;
-    let blocks = blocks::lower_all(&task, &protos, domain_src)?;
+    let blocks = blocks::lower_all(&task, &compat, &protos, domain_src)?;
     let t = translate::translate(&task, protos, blocks, goal.as_ref(), options.identify_objects).map_err(|e| {
         let span = d.derived.first().map_or(d.span, |r| r.span);
         PddlError::at(PddlErrorKind::Unsupported, PddlFile::Domain, domain_src, span, e.to_string())
