@@ -12,7 +12,7 @@ use super::disjunction;
 use super::error::{PddlError, PddlErrorKind, PddlFile};
 use super::functions::{self, CostTerm, Functions};
 use catplan_pddl::{Atom, Condition, Domain, Effect, InitElement, Name, NumExpr, Problem, Span};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 
 /// A type; index 0 is `object`.
 #[derive(Clone, Debug)]
@@ -261,8 +261,10 @@ pub(crate) fn normalize(d: &Domain, dsrc: &str, p: &Problem, psrc: &str) -> Resu
     let mut actions: Vec<NAction> = Vec::new();
     let mut action_costs = false;
     let mut uncosted = Vec::new();
+    // (A set, not a scan of the actions so far: domains of 10,000 actions exist.)
+    let mut declared: HashSet<&str> = HashSet::new();
     for a in &d.actions {
-        if actions.iter().any(|b| b.name.to_lowercase() == a.name.as_str()) {
+        if !declared.insert(a.name.as_str()) {
             let msg = format!("action `{}` is declared twice", a.name);
             return Err(dc.err(PddlErrorKind::Duplicate, a.name.span(), msg));
         }
