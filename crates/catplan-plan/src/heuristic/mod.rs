@@ -17,7 +17,7 @@
 
 mod blind;
 mod goalcount;
-pub(crate) mod landmarks;
+pub mod landmarks;
 pub(crate) mod relaxed;
 
 use crate::goal::GoalChecker;

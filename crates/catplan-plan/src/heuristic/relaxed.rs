@@ -1220,13 +1220,19 @@ impl Relaxation {
                 }
             }
         }
-        // Negated facts, and the numeric part's facts, are held by no state.
-        let mut not_held: FxHashSet<u32> = self.negated.iter().map(|&(_, nf)| nf).collect();
-        not_held.extend(self.numeric.iter().flat_map(|n| n.own_facts()));
         let mut out = label[self.goal_fact as usize].clone().unwrap_or_default();
-        out.retain(|&f| {
-            f != self.goal_fact && !not_held.contains(&f) && !self.always[f as usize] && !self.auxiliary[f as usize]
-        });
+        let countable = self.countable_facts();
+        out.retain(|&f| countable[f as usize]);
+        out
+    }
+
+    /// Per fact: whether a state can hold it and not every state does (so it can be a
+    /// counted landmark): not the goal fact, a negated, numeric, auxiliary or always-held one.
+    pub(crate) fn countable_facts(&self) -> Vec<bool> {
+        let mut out: Vec<bool> = (0..self.n_facts).map(|f| !self.always[f] && !self.auxiliary[f]).collect();
+        out[self.goal_fact as usize] = false;
+        self.negated.iter().for_each(|&(_, nf)| out[nf as usize] = false);
+        self.numeric.iter().flat_map(|n| n.own_facts()).for_each(|f| out[f as usize] = false);
         out
     }
 
@@ -1380,5 +1386,68 @@ impl Relaxation {
         let rp = &self.parts[rule];
         let key: SmallVec<[u32; 16]> = rp.key.iter().map(|&i| facts[rp.flat[i].0.idx()][images[i] as usize]).collect();
         self.action_index[rule].get(key.as_slice()).copied()
+    }
+}
+
+/// What the landmark graph's construction (`heuristic/landmarks/`) reads of the relaxation.
+impl Relaxation {
+    /// The fact that the goal's actions add (reached where the goal holds).
+    pub(crate) fn goal_fact(&self) -> u32 {
+        self.goal_fact
+    }
+
+    /// The ground actions (goal actions included) that need fact `f`.
+    pub(crate) fn needed_by(&self, f: u32) -> &[u32] {
+        self.pre_of.row(f as usize)
+    }
+
+    /// The ground actions without preconditions.
+    pub(crate) fn no_pre(&self) -> &[u32] {
+        &self.no_pre
+    }
+
+    /// The negated facts that hold at the start (their fact does not).
+    pub(crate) fn negated_at_start(&self) -> Vec<u32> {
+        let init: FxHashSet<u32> = self.init_facts.iter().flat_map(|c| c.iter().copied()).collect();
+        self.negated.iter().filter(|(f, _)| !init.contains(f)).map(|&(_, nf)| nf).collect()
+    }
+
+    /// Whether fact `f` belongs to a split rule's intermediate step (no state holds it).
+    pub(crate) fn is_auxiliary(&self, f: u32) -> bool {
+        self.auxiliary[f as usize]
+    }
+
+    /// The universe element of fact `f` (its type and part in [`Relaxation::universe`]), if any.
+    pub(crate) fn fact_element(&self, f: u32) -> Option<(ObId, Part)> {
+        let o = self.fact_types().get(f as usize).copied().flatten()?;
+        Some((o, self.elem_of[f as usize]))
+    }
+
+    /// The relaxed closure of the initial state, whose elements are the facts.
+    pub(crate) fn universe(&self) -> &CSet {
+        &self.universe
+    }
+
+    /// Per fact: the object type (for PDDL, the predicate) of its universe element, if any.
+    pub(crate) fn fact_types(&self) -> Vec<Option<ObId>> {
+        let mut out = vec![None; self.n_facts];
+        for (o, col) in self.universe.schema().obs().zip(&self.universe_facts) {
+            col.iter().for_each(|&f| out[f as usize] = Some(o));
+        }
+        out
+    }
+
+    /// The facts a rule's ground action deletes in the real problem (the facts of its match's
+    /// deleted parts), sorted; empty where the action keeps no whole match (split rules, goal).
+    pub(crate) fn deletes(&self, a: usize) -> Vec<u32> {
+        let Some(&r) = self.action_rule.get(a).filter(|_| a < self.costs.first_goal) else { return Vec::new() };
+        let (rp, off, facts) = (&self.parts[r as usize], &self.offsets[r as usize], self.action_facts.row(a));
+        if facts.len() != rp.flat.len() {
+            return Vec::new();
+        }
+        let mut out: Vec<u32> = rp.deleted.iter().map(|&(o, x)| facts[off[o.idx()] + x as usize]).collect();
+        out.sort_unstable();
+        out.dedup();
+        out
     }
 }

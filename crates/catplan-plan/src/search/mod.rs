@@ -560,7 +560,8 @@ impl<'p, 'c> Engine<'p, 'c> {
     pub(crate) fn start_landmarks(&mut self) -> bool {
         if self.landmarks.is_none() {
             let ordered = self.config.algorithm == Algorithm::Lama;
-            self.landmarks = self.heuristic.relaxation().and_then(|r| Landmarks::new(r, ordered));
+            let deadline = self.budget.deadline();
+            self.landmarks = self.heuristic.relaxation().and_then(|r| Landmarks::new(r, ordered, deadline));
             self.stats.landmarks = self.landmarks.as_ref().map(|l| l.len() as u64);
         }
         self.landmarks.is_some()
