@@ -213,3 +213,48 @@ proptest! {
         }
     }
 }
+
+/// A landmark as one line: its facts `pred(a, b)`, lowercase, `-` as `_`, `()` for nullary
+/// ones, sorted, joined by ` | ` (the form of Fast Downward's dump with `Atom ` dropped).
+fn line(facts: &[String]) -> String {
+    let mut v: Vec<String> = facts.iter().map(|f| f.to_lowercase().replace('-', "_").replace("(_)", "()")).collect();
+    v.sort();
+    v.join(" | ")
+}
+
+/// Fast Downward's RHW landmarks (its `lm_rhw(verbosity=debug)` dump of `lazy_greedy` with
+/// `landmark_sum`, in `tests/data/rhw/fd/`) without those only its SAS+ encoding has
+/// (`NegatedAtom`, "none of those" values) are all ours, and each of ours it lacks holds at
+/// the start (an atom of the problem's `:init`). On childsnack the sets are equal.
+#[test]
+fn fast_downwards_landmarks_are_ours() {
+    let ipc = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/ipc");
+    for (d, dom, p, equal) in [
+        ("childsnack-sat14-strips", "domain.pddl", "child-snack_pfile05", true),
+        ("childsnack-sat14-strips", "domain.pddl", "child-snack_pfile11-2", true),
+        ("termes-sat18-strips", "domain.pddl", "p01", false),
+        ("parcprinter-sat11-strips", "p01-domain.pddl", "p01", false),
+        ("woodworking-sat11-strips", "domain.pddl", "p01", false),
+    ] {
+        let read = |f: &Path| std::fs::read_to_string(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
+        let problem = read(&ipc.join(d).join(format!("{p}.pddl")));
+        let r = report(&read(&ipc.join(d).join(dom)), &problem);
+        let ours: BTreeSet<String> = r.landmarks.iter().map(|l| line(l)).collect();
+        let fd: BTreeSet<String> = data(&format!("fd/{d}_{p}.txt"))
+            .lines()
+            .filter(|l| !l.trim().is_empty())
+            .map(|l| {
+                line(&l.split(" | ").map(|f| f.trim().trim_start_matches("Atom ").to_string()).collect::<Vec<_>>())
+            })
+            .collect();
+        let missing: Vec<&String> = fd.difference(&ours).collect();
+        assert!(missing.is_empty(), "{d}/{p}: Fast Downward's landmarks we lack: {missing:?}");
+        let init = problem.to_lowercase().replace('-', "_");
+        for extra in ours.difference(&fd) {
+            let atom = extra.replace(['(', ')', ','], " ");
+            let atom = format!("({})", atom.split_whitespace().collect::<Vec<_>>().join(" "));
+            assert!(!equal && init.contains(&atom), "{d}/{p}: {extra} is ours alone and not initial");
+        }
+        assert_eq!(ours.len(), r.landmarks.len(), "{d}/{p}: no landmark twice");
+    }
+}
