@@ -14,7 +14,6 @@
 use super::graph::{Graph, Order};
 use super::reach::Reach;
 use crate::heuristic::relaxed::Relaxation;
-use crate::limits::Clock;
 use catplan_core::ObId;
 use rustc_hash::{FxHashMap, FxHashSet};
 use std::collections::VecDeque;
@@ -41,9 +40,9 @@ pub(crate) fn rhw_landmarks(relax: &Relaxation, reach: &mut Reach<'_>, deadline:
     };
     let root = b.graph.add(Box::new([relax.goal_fact()]));
     b.open.push_back(root);
-    let mut clock = Clock::new(deadline);
+    // (Each step sweeps the whole relaxation: the clock is read every time.)
     while let Some(i) = b.open.pop_front() {
-        if clock.expired() {
+        if deadline.is_some_and(|d| Instant::now() >= d) {
             break;
         }
         if !b.graph.is_removed(i) {
