@@ -22,7 +22,7 @@ pub enum Algorithm {
     /// estimate and evaluated only when taken from the queue.
     LazyGbfs,
     /// LAMA's search (Richter and Westphal): lazy greedy best-first taking turns between an hFF
-    /// queue and a landmark-count queue (landmarks counted from the start, with necessary
+    /// queue and a landmark-count queue (RHW landmarks counted from the start, with their
     /// orderings), each with its preferred-operator queue, boosted on progress.
     Lama,
     /// Weighted A*, `f = g + w·h` ([`SearchConfig::weight`]).

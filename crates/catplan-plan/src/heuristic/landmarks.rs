@@ -8,9 +8,12 @@
 //! Without orderings the landmarks are the facts of Zhu and Givan's label propagation
 //! ([`Relaxation::landmark_facts`]). LAMA's search counts Richter, Helmert and Westphal's
 //! landmarks ([`rhw`]), disjunctive ones included (reached where any of their facts holds),
-//! with their greedy-necessary and reasonable orderings ([`orders`]): as in LAMA, a landmark
-//! is accepted where it holds and every landmark ordered before it was accepted at the parent,
-//! so one reached too early (before a landmark reasonably ordered before it) is counted again.
+//! with their greedy-necessary and reasonable orderings ([`orders`]), counted as Fast
+//! Downward's `landmark_sum` does: a landmark is needed while it is not reached, where it does
+//! not hold and the goal needs it or it is greedy-necessarily before one not reached, and
+//! while a landmark reasonably ordered before it is not reached; once needed it stays so until
+//! it holds (Fast Downward asks that it be newly reached: a landmark that holds throughout
+//! counts as reached here).
 
 mod graph;
 mod orders;
@@ -19,7 +22,7 @@ mod report;
 mod rhw;
 
 use super::relaxed::{FactCols, Relaxation, UNKNOWN_FACT};
-use crate::bits::{clear_bit, has_bit, ones, set_bit};
+use crate::bits::{has_bit, ones, set_bit};
 pub(crate) use graph::Graph;
 pub use graph::Order;
 pub(crate) use reach::Reach;
@@ -35,8 +38,10 @@ pub(crate) struct Landmarks {
     n: usize,
     /// The landmarks the goal itself needs (required again where they stop holding).
     goal: Box<[u64]>,
-    /// Per landmark: the landmarks ordered before it (empty without orderings).
-    parents: Vec<Box<[u32]>>,
+    /// Per landmark: the landmarks reasonably ordered after it (needed while it is not reached).
+    reasonable_children: Vec<Box<[u32]>>,
+    /// The landmarks reasonably ordered after another.
+    after_reasonable: Box<[u64]>,
     /// Per landmark: the landmarks it is ordered greedy-necessarily before.
     gn_children: Vec<Box<[u32]>>,
     /// Per landmark: what it counts, if not one (plus-one costs).
@@ -81,17 +86,21 @@ impl Landmarks {
         }
         let mut number = vec![u32::MAX; relax.size().0 + 1];
         let mut goal = vec![0u64; n.div_ceil(64)].into_boxed_slice();
-        let (mut parents, mut gn_children) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let (mut reasonable_children, mut gn_children) = (Vec::with_capacity(n), Vec::with_capacity(n));
+        let mut after_reasonable = vec![0u64; n.div_ceil(64)].into_boxed_slice();
         for i in 0..n as u32 {
             graph.facts(i).iter().for_each(|&f| number[f as usize] = i);
             if graph.is_goal(i) {
                 set_bit(&mut goal, i);
             }
-            parents.push(graph.parents(i).keys().copied().collect());
-            let gn = graph.children(i).iter().filter(|(_, &k)| k == Order::GreedyNecessary);
-            gn_children.push(gn.map(|(&c, _)| c).collect());
+            let children = |kind| graph.children(i).iter().filter(move |(_, &k)| k == kind).map(|(&c, _)| c);
+            gn_children.push(children(Order::GreedyNecessary).collect());
+            reasonable_children.push(children(Order::Reasonable).collect());
+            if graph.parents(i).values().any(|&k| k == Order::Reasonable) {
+                set_bit(&mut after_reasonable, i);
+            }
         }
-        Some(Landmarks { number, n, goal, parents, gn_children, weight: None })
+        Some(Landmarks { number, n, goal, reasonable_children, after_reasonable, gn_children, weight: None })
     }
 
     /// Counts each landmark as its cheapest achiever's given cost plus one where the rules'
@@ -133,44 +142,49 @@ impl Landmarks {
         now
     }
 
-    /// The landmarks reached at a state (`parent`: its parent's, `None` at the start) and the
-    /// estimate there. A landmark is reached where it holds and every landmark ordered before
-    /// it was reached at the parent (at the start, where it holds).
+    /// The landmarks reached and those still needed at a state (`parent`: its parent's, `None`
+    /// at the start; both sets, one after the other), and the estimate there: the number of
+    /// landmarks still needed (or their weights).
     pub(crate) fn evaluate(&self, parent: Option<&[u64]>, facts: &FactCols) -> (Reached, f64) {
+        let w = self.n.div_ceil(64);
         let now = self.holding(facts);
-        let mut reached = now.clone();
-        if let Some(p) = parent {
-            for i in ones(&now) {
-                if !self.parents[i].iter().all(|&q| has_bit(p, q)) {
-                    clear_bit(&mut reached, i as u32);
-                }
+        let mut past = now.to_vec();
+        let mut future = vec![0u64; w];
+        match parent {
+            Some(p) => {
+                let (p_past, p_future) = p.split_at(w);
+                past.iter_mut().zip(p_past).for_each(|(a, &b)| *a |= b);
+                // Needed at the parent and not holding: still needed.
+                future.iter_mut().zip(p_future).zip(now.iter()).for_each(|((f, &q), &h)| *f = q & !h);
             }
-            reached.iter_mut().zip(p).for_each(|(r, &q)| *r |= q);
+            // A landmark holding at the start that is reasonably ordered after another must be
+            // reached again after it.
+            None => {
+                let first = self.after_reasonable.iter().zip(now.iter());
+                future.iter_mut().zip(first).for_each(|(f, (&r, &h))| *f = r & h);
+            }
         }
-        let wanted = self.wanted(&reached);
-        // The landmarks counted: those not reached, and those needed again.
-        let mut counted: Vec<u64> =
-            reached.iter().zip(&now).zip(wanted.iter()).map(|((&r, &h), &w)| !r | (r & w & !h)).collect();
-        if let (Some(last), rest @ 1..) = (counted.last_mut(), self.n % 64) {
+        for (i, f) in future.iter_mut().enumerate() {
+            *f |= !past[i] | (self.goal[i] & !now[i]);
+        }
+        for l in 0..self.n as u32 {
+            let gn_open = || self.gn_children[l as usize].iter().any(|&g| !has_bit(&past, g));
+            if !has_bit(&now, l) && gn_open() {
+                set_bit(&mut future, l);
+            }
+            if !has_bit(&past, l) {
+                self.reasonable_children[l as usize].iter().for_each(|&c| set_bit(&mut future, c));
+            }
+        }
+        if let (Some(last), rest @ 1..) = (future.last_mut(), self.n % 64) {
             *last &= (1u64 << rest) - 1;
         }
         let h = match &self.weight {
-            None => counted.iter().map(|w| f64::from(w.count_ones())).sum(),
-            Some(weight) => ones(&counted).map(|i| weight[i]).sum(),
+            None => future.iter().map(|w| f64::from(w.count_ones())).sum(),
+            Some(weight) => ones(&future).map(|i| weight[i]).sum(),
         };
-        (reached, h)
-    }
-
-    /// The landmarks needed where they do not hold: the goal's, and those ordered
-    /// greedy-necessarily before a landmark not reached yet.
-    fn wanted(&self, reached: &[u64]) -> Reached {
-        let mut wanted = self.goal.clone();
-        for f in 0..self.n as u32 {
-            if self.gn_children[f as usize].iter().any(|&g| !has_bit(reached, g)) {
-                set_bit(&mut wanted, f);
-            }
-        }
-        wanted
+        past.extend_from_slice(&future);
+        (past.into_boxed_slice(), h)
     }
 
     /// Whether a relaxed action adds a landmark not reached yet (LAMA's preferred operators of
