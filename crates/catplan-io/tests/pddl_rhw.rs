@@ -22,7 +22,7 @@ fn report(domain: &str, problem: &str) -> LandmarkReport {
 }
 
 fn sorted(r: &LandmarkReport) -> Vec<Vec<String>> {
-    let mut out: Vec<Vec<String>> = r.landmarks.iter().map(|l| l.iter().cloned().collect()).collect();
+    let mut out: Vec<Vec<String>> = r.landmarks.clone();
     out.iter_mut().for_each(|l| l.sort());
     out.sort();
     out

@@ -13,8 +13,10 @@
 //! ([`SearchConfig::landmarks_after`](super::SearchConfig::landmarks_after)).
 //!
 //! LAMA's search ([`Algorithm::Lama`]) counts the landmarks from the start, with their
-//! orderings, as an estimate of its own: its queue and its preferred queue (successors that
-//! reach a landmark not reached yet) take turns with the relaxed plan's.
+//! orderings, as an estimate of its own: its queue and its preferred queue take turns with the
+//! relaxed plan's. As in Fast Downward's lama-first (`landmark_sum(..., pref=false)`), the
+//! preferred successors there are the relaxed plan's alone: also preferring successors that
+//! reach a new landmark lost woodworking p01 and p11 of the IPC sample (solved without).
 //!
 //! With a weight `w` (the anytime search's iterations, as LAMA's lazy weighted A*) a
 //! successor is queued at `g + w·h`, `g` its path's cost and `h` its parent's estimates; the
@@ -249,7 +251,7 @@ impl Expansion<'_> {
         for (rule, images) in e.matches(id) {
             let is_pref = self.q.use_pref
                 && (e.action_of(id, rule, &images).is_some_and(|a| preferred.contains(&a))
-                    || landmarks && e.reaches_new_landmark(id, rule, &images));
+                    || landmarks && !self.lm_queue && e.reaches_new_landmark(id, rule, &images));
             self.queue(e, id, rule, images, &hs, is_pref);
         }
         true
