@@ -1417,10 +1417,9 @@ impl Relaxation {
         self.auxiliary[f as usize]
     }
 
-    /// The universe element of fact `f` (its type and part in [`Relaxation::universe`]), if any.
-    pub(crate) fn fact_element(&self, f: u32) -> Option<(ObId, Part)> {
-        let o = self.fact_types().get(f as usize).copied().flatten()?;
-        Some((o, self.elem_of[f as usize]))
+    /// The part of fact `f`'s element in [`Relaxation::universe`] (its type: `fact_types`).
+    pub(crate) fn fact_part(&self, f: u32) -> Part {
+        self.elem_of[f as usize]
     }
 
     /// The relaxed closure of the initial state, whose elements are the facts.

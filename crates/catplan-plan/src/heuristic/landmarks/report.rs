@@ -6,7 +6,7 @@ use super::landmark_graph;
 use crate::heuristic::relaxed::Relaxation;
 use crate::problem::Problem;
 use crate::replay::keep_labels;
-use catplan_core::CSet;
+use catplan_core::{CSet, ObId, Part};
 
 /// The landmarks LAMA's search counts for a problem, and their orderings.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -44,16 +44,18 @@ pub fn landmark_report(problem: &Problem, ordered: bool) -> Option<LandmarkRepor
 /// Writes out `graph`, naming targets by their labels in `labelled` (the initial state).
 fn report(relax: &Relaxation, graph: &Graph, labelled: &CSet) -> LandmarkReport {
     let n = graph.slots() as u32;
-    let landmarks = (0..n).map(|i| graph.facts(i).iter().map(|&f| describe(relax, f, labelled)).collect()).collect();
+    let types = relax.fact_types();
+    let name = |f: u32| describe(relax, types[f as usize].map(|o| (o, relax.fact_part(f))), f, labelled);
+    let landmarks = (0..n).map(|i| graph.facts(i).iter().map(|&f| name(f)).collect()).collect();
     let goal = (0..n).map(|i| graph.is_goal(i)).collect();
     let mut orderings: Vec<_> = graph.orderings().map(|(a, b, k)| (a as usize, b as usize, k)).collect();
     orderings.sort_unstable();
     LandmarkReport { landmarks, goal, orderings }
 }
 
-/// A fact as `type(target, …)`.
-fn describe(relax: &Relaxation, f: u32, labelled: &CSet) -> String {
-    let Some((o, x)) = relax.fact_element(f) else { return format!("fact {f}") };
+/// Fact `f`, the universe element `element`, as `type(target, …)`.
+fn describe(relax: &Relaxation, element: Option<(ObId, Part)>, f: u32, labelled: &CSet) -> String {
+    let Some((o, x)) = element else { return format!("fact {f}") };
     let u = relax.universe();
     let s = u.schema();
     let targets: Vec<String> = s
