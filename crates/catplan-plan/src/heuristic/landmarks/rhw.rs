@@ -25,13 +25,18 @@ pub(crate) const MAX_DISJUNCTION: usize = 4;
 /// The RHW landmarks of a relaxation, with their greedy-necessary orderings (those found
 /// by `deadline`, if it passes first: fewer landmarks, each still one).
 pub(crate) fn rhw_landmarks(relax: &Relaxation, reach: &mut Reach<'_>, deadline: Option<Instant>) -> Graph {
+    // Every fact landmark of the relaxation is one of Zhu and Givan's: the only facts
+    // forward orders can reach.
+    let mut candidates = vec![false; relax.size().0 + 1];
+    relax.landmark_facts().into_iter().for_each(|f| candidates[f as usize] = true);
     let mut b = Builder {
         relax,
         countable: relax.countable_facts(),
+        candidates,
         types: relax.fact_types(),
         graph: Graph::default(),
         open: VecDeque::new(),
-        chained: Vec::new(),
+        later: Vec::new(),
     };
     let root = b.graph.add(Box::new([relax.goal_fact()]));
     b.open.push_back(root);
@@ -44,7 +49,7 @@ pub(crate) fn rhw_landmarks(relax: &Relaxation, reach: &mut Reach<'_>, deadline:
             b.back_chain(reach, i);
         }
     }
-    b.add_forward_orders(reach, deadline);
+    b.add_forward_orders();
     let goal: Vec<u32> = b.graph.parents(root).keys().copied().filter(|&p| !b.graph.is_disjunctive(p)).collect();
     goal.into_iter().for_each(|p| b.graph.set_goal(p));
     let aux = |g: &Graph, i: u32| i == root || g.facts(i).iter().any(|&f| relax.is_auxiliary(f));
@@ -57,11 +62,14 @@ pub(crate) fn rhw_landmarks(relax: &Relaxation, reach: &mut Reach<'_>, deadline:
 struct Builder<'r> {
     relax: &'r Relaxation,
     countable: Vec<bool>,
+    /// The facts forward orders may reach (the label-propagation landmarks).
+    candidates: Vec<bool>,
     types: Vec<Option<ObId>>,
     graph: Graph,
     open: VecDeque<u32>,
-    /// The landmarks chained back from (for the forward orders).
-    chained: Vec<u32>,
+    /// Per landmark chained back from: the facts reachable only after it (Fast Downward's
+    /// forward orders: it is ordered naturally before those that are fact landmarks).
+    later: Vec<(u32, Vec<u32>)>,
 }
 
 impl Builder<'_> {
@@ -71,8 +79,8 @@ impl Builder<'_> {
         if facts.iter().any(|&f| reach.at_start(f)) {
             return;
         }
-        let first = first_achievers(self.relax, reach, &facts);
-        self.chained.push(i);
+        let (first, later) = first_achievers(self.relax, reach, &facts, &self.candidates);
+        self.later.push((i, later));
         if first.is_empty() {
             return;
         }
@@ -89,29 +97,13 @@ impl Builder<'_> {
         }
     }
 
-    /// Orders each landmark chained back from naturally before the fact landmarks reachable
-    /// only strictly after it (Fast Downward's forward orders): those the relaxation does not
-    /// reach without its achievers and that none of its achievers adds.
-    fn add_forward_orders(&mut self, reach: &mut Reach<'_>, deadline: Option<Instant>) {
-        let simple: Vec<(u32, u32)> = (0..self.graph.slots() as u32)
-            .filter(|&j| !self.graph.is_removed(j) && !self.graph.is_disjunctive(j))
-            .map(|j| (j, self.graph.facts(j)[0]))
-            .collect();
-        for i in std::mem::take(&mut self.chained) {
-            if deadline.is_some_and(|d| Instant::now() >= d) {
-                return;
+    /// Orders each landmark naturally before the fact landmarks reachable only after it.
+    fn add_forward_orders(&mut self) {
+        for (i, later) in std::mem::take(&mut self.later) {
+            let after: Vec<u32> = later.into_iter().filter_map(|f| self.graph.simple(f)).collect();
+            if !self.graph.is_removed(i) {
+                after.into_iter().for_each(|j| self.graph.order(i, j, Order::Natural));
             }
-            if self.graph.is_removed(i) {
-                continue;
-            }
-            let facts: Box<[u32]> = self.graph.facts(i).into();
-            let achievers: Vec<u32> = facts.iter().flat_map(|&f| reach.achievers(f).iter().copied()).collect();
-            let with: FxHashSet<u32> =
-                achievers.iter().flat_map(|&a| self.relax.adds(a as usize).iter().copied()).collect();
-            let reached = reach.without(&facts);
-            let after: Vec<u32> =
-                simple.iter().filter(|&&(_, f)| !reached[f as usize] && !with.contains(&f)).map(|&(j, _)| j).collect();
-            after.into_iter().for_each(|j| self.graph.order(i, j, Order::Natural));
         }
     }
 
@@ -183,14 +175,25 @@ impl Builder<'_> {
     }
 }
 
-/// The achievers of `facts` whose preconditions the relaxation reaches without any of them.
-fn first_achievers(relax: &Relaxation, reach: &mut Reach<'_>, facts: &[u32]) -> Vec<u32> {
+/// The achievers of `facts` whose preconditions the relaxation reaches without any of them,
+/// and the `candidates` it does not reach so that no achiever of `facts` adds (so they
+/// hold only strictly after one of `facts` has).
+fn first_achievers(
+    relax: &Relaxation,
+    reach: &mut Reach<'_>,
+    facts: &[u32],
+    candidates: &[bool],
+) -> (Vec<u32>, Vec<u32>) {
     let mut all: Vec<u32> = facts.iter().flat_map(|&f| reach.achievers(f).iter().copied()).collect();
     all.sort_unstable();
     all.dedup();
+    let with: FxHashSet<u32> = all.iter().flat_map(|&a| relax.adds(a as usize).iter().copied()).collect();
     let reached = reach.without(facts);
+    let later = (0..reached.len() as u32)
+        .filter(|&f| !reached[f as usize] && candidates[f as usize] && !with.contains(&f))
+        .collect();
     all.retain(|&a| relax.needs(a as usize).iter().all(|&p| reached[p as usize]));
-    all
+    (all, later)
 }
 
 /// The facts every one of the actions `first` (at least one) needs.
