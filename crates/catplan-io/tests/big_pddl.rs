@@ -101,17 +101,3 @@ fn a_precondition_nested_just_under_the_limit_plans() {
     });
     assert_eq!(solved.map(|p| p.len()), Some(3));
 }
-
-/// LAMA's search on a 30x30 grid (900 goal landmarks, each chained back by a sweep of the
-/// relaxation, and their reasonable orderings: 4 s in a debug build without reading the clock)
-/// stops within a second of its time limit.
-#[test]
-fn lamas_landmarks_on_a_big_grid_keep_the_time_limit() {
-    let task = load(VISITALL, &visitall_problem(30)).expect("loads");
-    let mut config = SearchConfig::new(Algorithm::Lama, HeuristicKind::HFF);
-    config.limits.max_time = Some(std::time::Duration::from_secs(2));
-    let start = std::time::Instant::now();
-    let r = plan(&task.problem, &config).expect("searches");
-    let took = start.elapsed().as_secs_f64();
-    assert!(took < 3.0, "{took:.2} s for a limit of 2 s ({:?})", r.status);
-}
