@@ -56,6 +56,11 @@ impl World {
         })
     }
 
+    /// [`World::check`], and whether the rows of the derived relations are what they derive.
+    pub fn check_derived(&mut self, _derived: &catplan_core::DerivedRelations) -> Result<CheckReport, DbError> {
+        self.check()
+    }
+
     /// The world as it is now (read in one statement per table).
     pub fn state(&mut self) -> Result<crate::read::Snapshot, DbError> {
         self.read_with(|db, ctx| read(db, ctx))

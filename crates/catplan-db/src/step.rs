@@ -16,16 +16,33 @@ use crate::log;
 use crate::read::{read, Snapshot};
 use crate::world::{Ctx, World};
 use crate::write::write_diff;
-use catplan_core::{CSet, Rule};
+use catplan_core::{CSet, DerivedRelations, Rule};
 use catplan_plan::{Goal, PlanStep, Problem, Replayer, ValidationError};
+use std::sync::Arc;
 
-/// The rules a world's steps may use, with the order their generators print in.
+/// The rules a world's steps may use, with the order their generators print in, and the
+/// schema's derived relations, recomputed after every step.
 #[derive(Clone, Debug)]
 pub struct RuleSet {
     /// The rules.
     pub rules: Vec<Rule>,
     /// Per rule, its generators in print order (may be empty).
     pub orders: Vec<Vec<String>>,
+    /// The derived relations (`derived R { ... }` of the schema), if any.
+    pub derived: Option<Arc<DerivedRelations>>,
+}
+
+impl RuleSet {
+    /// Rules with their generators' print order, and no derived relations.
+    pub fn new(rules: Vec<Rule>, orders: Vec<Vec<String>>) -> RuleSet {
+        RuleSet { rules, orders, derived: None }
+    }
+
+    /// The same rules over a schema with these derived relations.
+    pub fn with_derived(mut self, derived: Arc<DerivedRelations>) -> RuleSet {
+        self.derived = (!derived.is_empty()).then_some(derived);
+        self
+    }
 }
 
 /// Which step to take.

@@ -17,11 +17,16 @@ pub fn load_text(name: &str, text: &str) -> Loaded {
     loaded
 }
 
-/// The rules of a loaded file, with their generators' print order.
+/// The rules of a loaded file, with their generators' print order and the derived relations
+/// of the first schema.
 pub fn rules(l: &Loaded) -> RuleSet {
-    RuleSet {
-        rules: l.module.rules.iter().map(|r| r.rule.clone()).collect(),
-        orders: l.module.rules.iter().map(|r| r.generator_order()).collect(),
+    let rs = RuleSet::new(
+        l.module.rules.iter().map(|r| r.rule.clone()).collect(),
+        l.module.rules.iter().map(|r| r.generator_order()).collect(),
+    );
+    match l.module.schemas.first() {
+        Some(s) => rs.with_derived(s.derived.clone()),
+        None => rs,
     }
 }
 

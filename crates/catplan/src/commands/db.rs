@@ -71,8 +71,5 @@ pub(crate) fn load_for(world: &World, file: &str, json: bool) -> Result<Loaded, 
 /// The file's rules over the world's schema, with their generators' print order.
 pub(crate) fn rules_of(world: &World, loaded: &Loaded) -> RuleSet {
     let defs: Vec<_> = loaded.module.rules.iter().filter(|r| r.schema == world.schema_name).collect();
-    RuleSet {
-        rules: defs.iter().map(|d| d.rule.clone()).collect(),
-        orders: defs.iter().map(|d| d.generator_order()).collect(),
-    }
+    RuleSet::new(defs.iter().map(|d| d.rule.clone()).collect(), defs.iter().map(|d| d.generator_order()).collect())
 }
