@@ -55,12 +55,23 @@ impl Diff {
 /// The rows that turn `before` (whose part `p` of `ob` has key `ids[ob][p]`) into `after`;
 /// new rows of `ob` get keys from `next[ob]` on.
 pub fn diff(before: &CSet, ids: &[Vec<i64>], next: &[i64], after: &CSet) -> Result<Diff, DbError> {
+    diff_with(before, ids, next, after, &[])
+}
+
+/// [`diff`], the facts of the types in `by_legs` (derived relations, recomputed by every step
+/// and named by nothing) paired by the rows their legs point at instead of by name; nothing
+/// may point at them.
+pub fn diff_with(before: &CSet, ids: &[Vec<i64>], next: &[i64], after: &CSet, by_legs: &[ObId]) -> Result<Diff, DbError> {
     let s = before.schema().clone();
     let mut out = Diff::default();
-    let mut new_ids: Vec<Vec<i64>> = Vec::with_capacity(s.n_obs());
-    let mut kept_of: Vec<Vec<Option<Part>>> = Vec::with_capacity(s.n_obs());
-    for o in s.obs() {
-        let kept = pair_parts(before, after, o);
+    let mut new_ids: Vec<Vec<i64>> = vec![Vec::new(); s.n_obs()];
+    let mut kept_of: Vec<Vec<Option<Part>>> = vec![Vec::new(); s.n_obs()];
+    for o in s.obs().filter(|o| !by_legs.contains(o)).chain(by_legs.iter().copied()) {
+        let kept = if by_legs.contains(&o) {
+            pair_by_legs(before, ids, after, &new_ids, o)
+        } else {
+            pair_parts(before, after, o)
+        };
         let mut next = next[o.idx()];
         let mut used = vec![false; before.n_parts(o) as usize];
         let keys = kept
@@ -80,8 +91,8 @@ pub fn diff(before: &CSet, ids: &[Vec<i64>], next: &[i64], after: &CSet) -> Resu
             let name = before.name(o, q).unwrap_or_default();
             out.deleted.push(Deleted { ob: o, id: ids[o.idx()][q as usize], name });
         }
-        new_ids.push(keys);
-        kept_of.push(kept);
+        new_ids[o.idx()] = keys;
+        kept_of[o.idx()] = kept;
     }
     for o in s.obs() {
         for p in after.parts(o) {
@@ -129,6 +140,20 @@ fn pair_parts(before: &CSet, after: &CSet, o: ObId) -> Vec<Option<Part>> {
         out.push(found);
     }
     out
+}
+
+/// For each fact of `ob` in `after`, the fact of `before` whose legs point at the same rows
+/// (`before`'s keys `ids`, `after`'s `new_ids`), if any.
+fn pair_by_legs(before: &CSet, ids: &[Vec<i64>], after: &CSet, new_ids: &[Vec<i64>], o: ObId) -> Vec<Option<Part>> {
+    let s = before.schema();
+    let keys = |x: &CSet, ids: &[Vec<i64>], p: Part| -> Vec<i64> {
+        s.homs_out(o).iter().map(|&h| ids[s.hom(h).codom.idx()][x.subpart(p, h) as usize]).collect()
+    };
+    let mut old: HashMap<Vec<i64>, Vec<Part>> = HashMap::new();
+    for q in before.parts(o).rev() {
+        old.entry(keys(before, ids, q)).or_default().push(q);
+    }
+    after.parts(o).map(|p| old.get_mut(&keys(after, new_ids, p)).and_then(Vec::pop)).collect()
 }
 
 /// The row of part `p` of `ob` in `x`, keys taken from `ids`.

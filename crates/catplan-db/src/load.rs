@@ -26,9 +26,10 @@ impl World {
         self.write(|db, ctx| load_in(db, ctx, x))
     }
 
-    /// [`World::load`] with the derived facts of `x` recomputed first.
-    pub fn load_derived(&mut self, x: &CSet, _derived: &DerivedRelations) -> Result<Loaded, DbError> {
-        self.load(x)
+    /// [`World::load`] with the derived facts of `x` recomputed first (those `x` states
+    /// are replaced, as the planner replaces them).
+    pub fn load_derived(&mut self, x: &CSet, derived: &DerivedRelations) -> Result<Loaded, DbError> {
+        self.load(&derived.close(x))
     }
 }
 

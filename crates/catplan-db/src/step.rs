@@ -2,13 +2,17 @@
 //! whole world where that read cannot answer, or where the step fails on the rows read, so
 //! that a refusal always speaks for the whole world), the match found (or the given bindings
 //! checked) by the core's rule search, the rewrite done by the core, and only the difference
-//! written — deletes, inserts, changed values — with a log entry. If the match no longer holds,
-//! nothing is written and the error says which element or fact is gone; a result that would
-//! break one of the schema's path equations is refused the same way.
+//! written — deletes, inserts, changed values — with a log entry. Where the schema has
+//! derived relations the step reads the whole world (a derived fact may rest on any row),
+//! starts from the derived facts recomputed and recomputes them after the rewrite, as the
+//! planner does; the derived rows that changed, stale ones included, are written with the
+//! rest. If the match no longer holds, nothing is written and the error says which element or
+//! fact is gone; a result that would break one of the schema's path equations is refused the
+//! same way.
 
 use crate::backend::{Backend, SqlValue};
 use crate::ddl::META;
-use crate::diff::{diff, Diff};
+use crate::diff::{diff_with, Diff};
 use crate::error::DbError;
 use crate::explain::missing_fact;
 use crate::local::read_local;
@@ -16,7 +20,7 @@ use crate::log;
 use crate::read::{read, Snapshot};
 use crate::world::{Ctx, World};
 use crate::write::write_diff;
-use catplan_core::{CSet, DerivedRelations, Rule};
+use catplan_core::{CSet, DerivedRelations, ObId, Rule};
 use catplan_plan::{Goal, PlanStep, Problem, Replayer, ValidationError};
 use std::sync::Arc;
 
@@ -104,10 +108,12 @@ impl World {
     }
 }
 
-/// The planner's problem whose initial state is `state` (no goal): what the core's replay needs.
-/// With `named`, the state's implied elements are named already (see `local.rs`) and the
-/// problem keeps it as it is.
-pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet, named: bool) -> Result<Problem, DbError> {
+/// The planner's problem whose initial state is `state` (no goal): what the core's replay needs,
+/// and `state` named as the problem names it (the rows as read, before their derived facts are
+/// recomputed). With `named`, the state's implied elements are named already (see `local.rs`)
+/// and the problem keeps it as it is. With derived relations the problem's initial state is
+/// closed: the replay starts from the facts the planner would hold, whatever the rows said.
+pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet, named: bool) -> Result<(Problem, CSet), DbError> {
     let invalid = |e: String| DbError::InvalidWorld { world: ctx.name.to_string(), why: e };
     let schema = ctx.schema.clone();
     let given = named.then(|| state.clone());
@@ -119,7 +125,11 @@ pub fn problem_at(ctx: &Ctx, state: CSet, rules: &RuleSet, named: bool) -> Resul
     for (i, order) in rules.orders.iter().enumerate().filter(|(_, o)| !o.is_empty()) {
         p = p.with_generator_order(i, order.clone()).map_err(|e| DbError::Input(e.to_string()))?;
     }
-    Ok(p)
+    let read = p.init.clone();
+    if let Some(d) = &rules.derived {
+        p = p.with_derived((**d).clone()).map_err(|e| DbError::Input(e.to_string()))?;
+    }
+    Ok((p, read))
 }
 
 fn apply_in(
@@ -131,7 +141,9 @@ fn apply_in(
 ) -> Result<Applied, DbError> {
     let mut t = Phases::start();
     let mut why = "asked for".to_string();
-    if mode == ReadMode::Local {
+    if rules.derived.is_some() {
+        why = "the schema has derived relations, recomputed from the whole world".to_string();
+    } else if mode == ReadMode::Local {
         match read_local(db, ctx, rules, req)? {
             Ok(snap) => {
                 let n = snap.ids.iter().map(Vec::len).sum();
@@ -159,7 +171,7 @@ struct Taken {
 
 /// Finds the match and rewrites on the snapshot; computes the rows to write.
 fn take_step(ctx: &Ctx, rules: &RuleSet, req: &StepRequest, snap: Snapshot, t: &mut Phases) -> Result<Taken, DbError> {
-    let problem = problem_at(ctx, snap.state, rules, snap.named)?;
+    let (problem, read) = problem_at(ctx, snap.state, rules, snap.named)?;
     let mut rp = Replayer::new(&problem);
     let step = take(&mut rp, &problem, ctx, req)?;
     let after = rp.state().clone();
@@ -171,7 +183,8 @@ fn take_step(ctx: &Ctx, rules: &RuleSet, req: &StepRequest, snap: Snapshot, t: &
         })?;
     }
     t.lap("match+rewrite");
-    let diff = diff(&problem.init, &snap.ids, &snap.next_ids, &after)?;
+    let derived: Vec<ObId> = ctx.schema.obs().filter(|&o| problem.derived.is_derived(o)).collect();
+    let diff = diff_with(&read, &snap.ids, &snap.next_ids, &after, &derived)?;
     t.lap("diff");
     Ok(Taken { step, diff, after })
 }
