@@ -298,3 +298,94 @@ fn export_writes_an_instance_catplan_reads_back() {
     let v: Json = serde_json::from_str(&json).unwrap();
     assert_eq!(v["InOn"].as_array().unwrap().len(), 1, "{v}");
 }
+
+/// Power along wires (a derived relation and a negation above it), lamps lit where power is.
+const GRID: &str = r#"
+schema Grid {
+  ob Node, Wire, Source, Powered, Lit, Dark
+  hom from, to : Wire -> Node
+  hom source : Source -> Node
+  hom powered : Powered -> Node
+  hom lit : Lit -> Node
+  hom dark : Dark -> Node
+  unique Wire(from, to)
+  unique Powered(powered)
+  unique Lit(lit)
+  unique Dark(dark)
+  derived Powered {
+    keep { s : Source }
+    add { p : Powered { powered = s.source } }
+  }
+  derived Powered {
+    keep { w : Wire; p : Powered { powered = w.from } }
+    add { q : Powered { powered = w.to } }
+  }
+  derived Dark {
+    keep { n : Node }
+    forbid { p : Powered { powered = n } }
+    add { d : Dark { dark = n } }
+  }
+}
+
+instance start : Grid {
+  s, a, b, c : Node
+  src : Source { source = s }
+  w1 : Wire { from = s, to = a }
+}
+
+rule wire : Grid {
+  keep { x, y : Node }
+  forbid { w : Wire { from = x, to = y } }
+  add { w : Wire { from = x, to = y } }
+}
+
+rule light : Grid {
+  keep { n : Node; p : Powered { powered = n } }
+  forbid { l : Lit { lit = n } }
+  add { l : Lit { lit = n } }
+}
+
+problem three : Grid {
+  init start
+  rules wire, light
+  goal { x, y, z : Node; l1 : Lit { lit = x }; l2 : Lit { lit = y }; l3 : Lit { lit = z } }
+}
+
+problem powered : Grid {
+  init start
+  rules wire, light
+  goal { x, y, z : Node; p1 : Powered { powered = x }; p2 : Powered { powered = y }; p3 : Powered { powered = z } }
+}
+"#;
+
+#[test]
+fn derived_relations_are_loaded_recomputed_by_steps_and_checked() {
+    let file = scratch().join("grid.cat");
+    std::fs::write(&file, GRID).unwrap();
+    let file = file.display().to_string();
+    for world in fresh_worlds("cli_db_derived") {
+        new_world(&world, &file, "start");
+        let shown = ok(&["db", "show", &world]);
+        assert!(shown.contains("Powered (2)") && shown.contains("Dark (2)"), "{world}: {shown}");
+        // A plan that lights a node only a step's new wire powers: each `light` needs the
+        // Powered rows the steps before it derive.
+        let plan_path = scratch().join("grid-plan.txt").display().to_string();
+        ok(&["plan", "--db", &world, &file, "--problem", "three", "--plan-out", &plan_path]);
+        ok(&["db", "execute", &world, &file, &plan_path]);
+        let shown = ok(&["db", "show", &world]);
+        assert!(shown.contains("Lit (3)") && shown.contains("Powered (3)") && shown.contains("Dark (1)"), "{world}: {shown}");
+        assert!(ok(&["db", "check", &world, &file]).starts_with("ok:"), "{world}");
+        // Rows written by hand: the file's derivations say they are stale; the schema alone cannot.
+        let mut db = catplan_db::backend::connect(&world, false).unwrap();
+        db.exec(r#"DELETE FROM "Powered""#, &[]).unwrap();
+        drop(db);
+        assert!(ok(&["db", "check", &world]).starts_with("ok:"), "{world}");
+        let o = run(&["db", "check", &world, &file]);
+        assert_eq!(o.status.code(), Some(1), "{world}: {}", text(&o));
+        assert!(text(&o).contains("derived relation `Powered` is stale"), "{world}: {}", text(&o));
+        // Planning from the world recomputes them: three nodes are powered now, no step needed.
+        ok(&["plan", "--db", &world, &file, "--problem", "powered", "--plan-out", &plan_path]);
+        let plan = std::fs::read_to_string(&plan_path).unwrap();
+        assert!(plan.lines().all(|l| l.trim().is_empty() || l.starts_with(';')), "{world}: {plan}");
+    }
+}

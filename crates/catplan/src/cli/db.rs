@@ -51,9 +51,10 @@ For fault tests, CATPLAN_DB_PAUSE_BEFORE_COMMIT=MS pauses MS milliseconds before
     /// Print the event log: every load and step, when, with what bindings, what it changed.
     #[command(after_help = "Example:\n  catplan db log world.db --json")]
     Log(DbWorldArgs),
-    /// Check every constraint and equation of the world (exit 1 if one fails).
-    #[command(after_help = "Example:\n  catplan db check world.db")]
-    Check(DbWorldArgs),
+    /// Check every constraint and equation of the world (exit 1 if one fails); given the
+    /// `.cat` file, also that the rows of its derived relations are what they derive.
+    #[command(after_help = "Examples:\n  catplan db check world.db\n  catplan db check world.db grid.cat")]
+    Check(DbCheckArgs),
 }
 
 /// Options of `catplan db init`.
@@ -91,6 +92,18 @@ pub struct DbLoadArgs {
 pub struct DbWorldArgs {
     /// The world.
     pub world: String,
+    /// Print JSON.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Options of `catplan db check`.
+#[derive(Args, Debug)]
+pub struct DbCheckArgs {
+    /// The world.
+    pub world: String,
+    /// The `.cat` file whose schema's derived relations the rows must hold.
+    pub file: Option<String>,
     /// Print JSON.
     #[arg(long)]
     pub json: bool,

@@ -13,9 +13,11 @@ use super::{input_error, load_cat};
 use crate::cli::{DbArgs, DbCommand};
 use crate::failure::Failure;
 use crate::output::emit;
+use catplan_core::DerivedRelations;
 use catplan_db::{DbError, RuleSet, World};
 use catplan_lang::Loaded;
 use serde_json::json;
+use std::sync::Arc;
 
 /// Runs a `db` subcommand.
 pub fn run(a: &DbArgs) -> Result<(), Failure> {
@@ -68,8 +70,19 @@ pub(crate) fn load_for(world: &World, file: &str, json: bool) -> Result<Loaded, 
     Ok(loaded)
 }
 
-/// The file's rules over the world's schema, with their generators' print order.
+/// The file's rules over the world's schema, with their generators' print order and the
+/// schema's derived relations.
 pub(crate) fn rules_of(world: &World, loaded: &Loaded) -> RuleSet {
     let defs: Vec<_> = loaded.module.rules.iter().filter(|r| r.schema == world.schema_name).collect();
     RuleSet::new(defs.iter().map(|d| d.rule.clone()).collect(), defs.iter().map(|d| d.generator_order()).collect())
+        .with_derived(derived_of(world, loaded))
+}
+
+/// The derived relations of the world's schema as the file declares them (checked by
+/// [`load_for`]).
+pub(crate) fn derived_of(world: &World, loaded: &Loaded) -> Arc<DerivedRelations> {
+    match loaded.module.schema(&world.schema_name) {
+        Some(def) => def.derived.clone(),
+        None => Arc::new(DerivedRelations::none(world.schema.clone())),
+    }
 }

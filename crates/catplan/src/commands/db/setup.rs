@@ -65,7 +65,8 @@ pub fn load(a: &DbLoadArgs) -> Result<(), Failure> {
             ),
         ));
     }
-    let done = w.load(&inst.cset).map_err(|e| db_failure(a.json, &e))?;
+    let derived = super::derived_of(&w, &loaded);
+    let done = w.load_derived(&inst.cset, &derived).map_err(|e| db_failure(a.json, &e))?;
     let total: usize = done.rows.iter().map(|(_, n)| n).sum();
     if a.json {
         let rows: serde_json::Map<String, serde_json::Value> =

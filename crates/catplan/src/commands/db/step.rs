@@ -148,6 +148,6 @@ pub(crate) fn world_for_plan(
         w.check_schema(&def.name, &def.schema).map_err(|e| input_error(json, format!("{file}: {e}")))?;
     }
     let state = w.state().map_err(|e| db_failure(json, &e))?.state;
-    problem.init = state;
+    problem.init = problem.derived.close(&state);
     problem.check().map_err(|e| input_error(json, format!("{file}: with the world {} as `init`: {e}", w.name)))
 }

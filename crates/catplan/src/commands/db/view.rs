@@ -1,7 +1,7 @@
 //! The `db` subcommands that only read: `show`, `export`, `log`, `check`.
 
-use super::{db_failure, open};
-use crate::cli::{DbExportArgs, DbExportFormat, DbWorldArgs};
+use super::{db_failure, load_for, open};
+use crate::cli::{DbCheckArgs, DbExportArgs, DbExportFormat, DbWorldArgs};
 use crate::failure::Failure;
 use crate::format;
 use crate::output::emit;
@@ -97,10 +97,17 @@ fn row_name(r: &Json) -> String {
     format!("{} {name}", r["ob"].as_str().unwrap_or("?"))
 }
 
-/// `catplan db check WORLD`.
-pub fn check(a: &DbWorldArgs) -> Result<(), Failure> {
+/// `catplan db check WORLD [FILE.cat]`.
+pub fn check(a: &DbCheckArgs) -> Result<(), Failure> {
     let mut w = open(&a.world, a.json)?;
-    let r = w.check().map_err(|e| db_failure(a.json, &e))?;
+    let r = match &a.file {
+        Some(file) => {
+            let derived = super::derived_of(&w, &load_for(&w, file, a.json)?);
+            w.check_derived(&derived)
+        }
+        None => w.check(),
+    };
+    let r = r.map_err(|e| db_failure(a.json, &e))?;
     let total: usize = r.rows.iter().map(|(_, n)| n).sum();
     if a.json {
         let v = json!({"world": w.name, "status": if r.problems.is_empty() { "ok" } else { "invalid" }, "elements": total, "problems": r.problems});
