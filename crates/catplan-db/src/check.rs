@@ -93,7 +93,13 @@ fn stale_derived(x: &CSet, closed: &CSet, derived: &DerivedRelations) -> Vec<Str
         if missing.is_empty() && extra.is_empty() {
             continue;
         }
-        let list = |v: &[&String]| if v.is_empty() { "none".to_string() } else { v.iter().map(|t| t.as_str()).collect::<Vec<_>>().join(", ") };
+        let list = |v: &[&String]| {
+            if v.is_empty() {
+                "none".to_string()
+            } else {
+                v.iter().map(|t| t.as_str()).collect::<Vec<_>>().join(", ")
+            }
+        };
         out.push(format!(
             "derived relation `{}` is stale (its rows are not what its derivations give; a step recomputes them): missing {}; extra {}",
             s.ob_name(o),

@@ -61,7 +61,13 @@ pub fn diff(before: &CSet, ids: &[Vec<i64>], next: &[i64], after: &CSet) -> Resu
 /// [`diff`], the facts of the types in `by_legs` (derived relations, recomputed by every step
 /// and named by nothing) paired by the rows their legs point at instead of by name; nothing
 /// may point at them.
-pub fn diff_with(before: &CSet, ids: &[Vec<i64>], next: &[i64], after: &CSet, by_legs: &[ObId]) -> Result<Diff, DbError> {
+pub fn diff_with(
+    before: &CSet,
+    ids: &[Vec<i64>],
+    next: &[i64],
+    after: &CSet,
+    by_legs: &[ObId],
+) -> Result<Diff, DbError> {
     let s = before.schema().clone();
     let mut out = Diff::default();
     let mut new_ids: Vec<Vec<i64>> = vec![Vec::new(); s.n_obs()];

@@ -12,9 +12,9 @@
 //!
 //! What this read cannot answer soundly returns the reason instead, and the step reads the
 //! whole world: a binding by position (`#Thing3`), an unknown rule, generator or element, a
-//! label that the naming gives here but that rows not read also carry. Derived relations need
-//! nothing here: the world's steps do not recompute them (the rules apply as written), whichever
-//! read they use.
+//! label that the naming gives here but that rows not read also carry. A step whose rule set
+//! carries derived relations never comes here: a derived fact may rest on any row, so it reads
+//! the whole world (`step.rs`).
 
 use crate::backend::{Backend, Kind};
 use crate::ddl::{quote, LABEL, NAME};

@@ -131,8 +131,13 @@ fn load_and_steps_keep_the_derived_rows_the_planner_has() {
         assert_eq!(now(&mut w), facts(&expected[0], &d), "{target}: after load");
         assert!(now(&mut w).contains(&"Dark : dark=b".to_string()), "{target}: {:?}", now(&mut w));
         for (i, st) in plan.iter().enumerate() {
-            let done = w.apply(&rs, &StepRequest::Bindings(st.clone())).unwrap_or_else(|e| panic!("{target}: {st}: {e}"));
-            assert!(matches!(done.read, ReadScope::Whole(ref why) if why.contains("derived")), "{target}: {:?}", done.read);
+            let done =
+                w.apply(&rs, &StepRequest::Bindings(st.clone())).unwrap_or_else(|e| panic!("{target}: {st}: {e}"));
+            assert!(
+                matches!(done.read, ReadScope::Whole(ref why) if why.contains("derived")),
+                "{target}: {:?}",
+                done.read
+            );
             assert_eq!(now(&mut w), facts(&expected[i + 1], &d), "{target}: after step {} ({st})", i + 1);
         }
         // Cutting s -> a leaves only s powered: a, b and c dark, and only what changed written.

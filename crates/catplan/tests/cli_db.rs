@@ -373,7 +373,10 @@ fn derived_relations_are_loaded_recomputed_by_steps_and_checked() {
         ok(&["plan", "--db", &world, &file, "--problem", "three", "--plan-out", &plan_path]);
         ok(&["db", "execute", &world, &file, &plan_path]);
         let shown = ok(&["db", "show", &world]);
-        assert!(shown.contains("Lit (3)") && shown.contains("Powered (3)") && shown.contains("Dark (1)"), "{world}: {shown}");
+        assert!(
+            shown.contains("Lit (3)") && shown.contains("Powered (3)") && shown.contains("Dark (1)"),
+            "{world}: {shown}"
+        );
         assert!(ok(&["db", "check", &world, &file]).starts_with("ok:"), "{world}");
         // Rows written by hand: the file's derivations say they are stale; the schema alone cannot.
         let mut db = catplan_db::backend::connect(&world, false).unwrap();
