@@ -14,14 +14,16 @@ const PROBLEM: &str = "(define (problem trip) (:domain flights) (:objects s x y 
     (flight s x) (= (price s x) 3) (flight x y) (= (price x y) 4) (flight y home) (= (price y home) 5))
   (:goal (at home)) (:metric minimize (total-cost)))";
 
-fn tmp(name: &str) -> String {
-    let dir = std::env::temp_dir().join(format!("catplan-cli-anytime-{}", std::process::id()));
+/// A file in a folder of the test's own: the tests run in parallel, and one rewriting the
+/// task files while another's planner reads them made that one read a half-written file.
+fn tmp(test: &str, name: &str) -> String {
+    let dir = std::env::temp_dir().join(format!("catplan-cli-anytime-{}-{test}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     dir.join(name).to_string_lossy().into_owned()
 }
 
-fn catplan(args: &[&str]) -> (i32, String, String) {
-    let (d, p) = (tmp("domain.pddl"), tmp("problem.pddl"));
+fn catplan(test: &str, args: &[&str]) -> (i32, String, String) {
+    let (d, p) = (tmp(test, "domain.pddl"), tmp(test, "problem.pddl"));
     std::fs::write(&d, DOMAIN).unwrap();
     std::fs::write(&p, PROBLEM).unwrap();
     let out = Command::new(env!("CARGO_BIN_EXE_catplan")).args(["plan", "--pddl", &d, &p]).args(args).output().unwrap();
@@ -30,11 +32,12 @@ fn catplan(args: &[&str]) -> (i32, String, String) {
 
 #[test]
 fn anytime_prints_each_better_plan_and_proves_the_last_optimal() {
-    let (code, out, err) = catplan(&["--max-time", "30"]);
+    let test = "prints";
+    let (code, out, err) = catplan(test, &["--max-time", "30"]);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("(fly s home)") && !out.contains("; plan"), "greedy alone: the direct flight\n{out}");
-    let plan = tmp("best.ipc");
-    let (code, out, err) = catplan(&["--anytime", "--max-time", "30", "--plan-out", &plan]);
+    let plan = tmp(test, "best.ipc");
+    let (code, out, err) = catplan(test, &["--anytime", "--max-time", "30", "--plan-out", &plan]);
     assert_eq!(code, 0, "{err}");
     let lines: Vec<&str> = out.lines().filter(|l| l.starts_with("; plan ")).collect();
     assert!(lines.len() >= 2 && lines[0].contains("cost 30,"), "{out}");
@@ -47,7 +50,7 @@ fn anytime_prints_each_better_plan_and_proves_the_last_optimal() {
 
 #[test]
 fn anytime_json_lists_the_plans_with_falling_costs() {
-    let (code, out, err) = catplan(&["--anytime", "--max-time", "30", "--json"]);
+    let (code, out, err) = catplan("json", &["--anytime", "--max-time", "30", "--json"]);
     assert_eq!(code, 0, "{err}");
     let v: serde_json::Value = serde_json::from_str(&out).unwrap();
     let costs: Vec<f64> = v["plans"].as_array().unwrap().iter().map(|p| p["cost"].as_f64().unwrap()).collect();
@@ -61,6 +64,6 @@ fn anytime_json_lists_the_plans_with_falling_costs() {
 
 #[test]
 fn anytime_conflicts_with_optimal() {
-    let (code, _, err) = catplan(&["--anytime", "--optimal"]);
+    let (code, _, err) = catplan("conflicts", &["--anytime", "--optimal"]);
     assert_eq!(code, 2, "a usage error: {err}");
 }

@@ -640,11 +640,11 @@ impl Relaxation {
     /// without.
     pub(crate) fn build(problem: &Problem, init: &CSet, deadline: Option<Instant>) -> Result<Relaxation, RelaxError> {
         let pinned_away = pin_forbids(&problem.goal);
-        let absences = goal_absences(&problem.goal);
+        let derived: Vec<bool> = problem.schema.obs().map(|o| problem.derived.is_derived(o)).collect();
+        let absences = goal_absences(&problem.goal, &derived);
         let first_block = view::first_blocks(&problem.rules);
         let idle = view::idle_blocks(problem);
         let numbers = || Numeric::new(problem, init);
-        let derived: Vec<bool> = problem.schema.obs().map(|o| problem.derived.is_derived(o)).collect();
         let (original, n_derivations) = (&problem.rules, problem.derived.derivations().len());
         let late = || match deadline.is_some_and(|d| Instant::now() >= d) {
             true => Err(RelaxError::Deadline),

@@ -31,9 +31,12 @@ pub(super) struct GoalAbsence {
     legs: Vec<(HomId, Leg)>,
 }
 
-/// The goal's `forbid` blocks that forbid one fact each (see the module).
-pub(super) fn goal_absences(goal: &Goal) -> Vec<GoalAbsence> {
-    goal.forbid.iter().filter_map(|f| absence(&goal.pattern, f)).collect()
+/// The goal's `forbid` blocks that forbid one derived fact each (see the module). Only derived
+/// facts: a negated goal fact that rules delete (termes' `(not (has-block))`) steered the greedy
+/// search worse (termes p01: 34 k -> 93 k expansions, cost 170 -> 260).
+pub(super) fn goal_absences(goal: &Goal, derived: &[bool]) -> Vec<GoalAbsence> {
+    let absences = goal.forbid.iter().filter_map(|f| absence(&goal.pattern, f));
+    absences.filter(|a| derived[a.ob.idx()]).collect()
 }
 
 /// The one fact `f` forbids beside goal pattern `g`, if that is all it forbids.
