@@ -1133,7 +1133,7 @@ impl Relaxation {
         let each = (0..self.n_pre.len())
             .map(|a| {
                 let aux = self.adds(a).first().is_some_and(|&f| self.auxiliary[f as usize]);
-                if a >= first_goal || aux || self.is_axiom(a) {
+                if a >= first_goal || aux {
                     0.0
                 } else {
                     adapt(self.given.of(a))
@@ -1143,16 +1143,13 @@ impl Relaxation {
         self.costs = ActionCosts::new(each, first_goal);
     }
 
-    /// Whether the rules' ground actions cost different amounts (zero included; axioms, which
-    /// cost nothing, left out).
+    /// Whether the rules' ground actions cost different amounts (zero included). Axioms count:
+    /// under the greedy searches' unit costs an axiom's application costs 1 like a step, where
+    /// Fast Downward counts 0 — measured on the IPC sample, counting them solves assembly
+    /// prob30 (396 expansions; 36,514 unsolved in 30 s at 0) and philosophers p26 (113 k; not in
+    /// 30 s at 0), and leaves miconic-fulladl's searches as they were.
     pub(crate) fn has_varied_costs(&self) -> bool {
-        self.given.same != Some(1.0) && (0..self.given.first_goal).any(|a| !self.is_axiom(a) && self.given.of(a) != 1.0)
-    }
-
-    /// Whether relaxed action `a` is an axiom's (a derivation's, or a negated derived fact's
-    /// achiever): it costs nothing whatever the costs are adapted to, as in Fast Downward.
-    fn is_axiom(&self, a: usize) -> bool {
-        self.action_rule.get(a).is_some_and(|&r| r >= self.axioms_from)
+        self.given.same != Some(1.0) && (0..self.given.first_goal).any(|a| self.given.of(a) != 1.0)
     }
 
     /// Whether some negative condition is part of the relaxation ([`negation`]).
