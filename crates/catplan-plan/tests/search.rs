@@ -130,6 +130,33 @@ fn limits_stop_the_search_with_their_status() {
     }
 }
 
+/// A limit that cuts the first expansion short leaves the queue empty: that is a limit, not a
+/// proof that no plan exists (it was reported `unsolvable`, seen under load when the time
+/// limit fell inside the root's expansion). Here the cancel flag is raised by the progress
+/// report that comes just before the root's successors are made.
+#[test]
+fn a_limit_inside_the_first_expansion_is_no_proof_of_unsolvability() {
+    let p = hanoi(4);
+    let configs = [
+        (Algorithm::Astar, HeuristicKind::Blind),
+        (Algorithm::Ucs, HeuristicKind::Blind),
+        (Algorithm::Gbfs, HeuristicKind::HFF),
+        (Algorithm::Astar, HeuristicKind::HMax),
+        (Algorithm::LazyGbfs, HeuristicKind::HFF),
+    ];
+    for ground in [true, false] {
+        for (a, h) in configs {
+            let flag = Arc::new(AtomicBool::new(false));
+            let mut c = cfg(a, h);
+            c.ground = ground;
+            c.progress_every = 1;
+            c.limits.cancel = Some(flag.clone());
+            let r = plan_with_progress(&p, &c, &mut |_| flag.store(true, std::sync::atomic::Ordering::SeqCst)).unwrap();
+            assert_eq!((r.status, r.limit), (Status::Limit, Some(LimitKind::Cancelled)), "{a:?}/{h:?} ground={ground}");
+        }
+    }
+}
+
 #[test]
 fn depth_first_baseline_has_no_repeated_state_detection() {
     let p = sussman(false);

@@ -37,7 +37,8 @@ pub(crate) fn improve(
             return Ok(Improved { best, proven: true, limit: None });
         }
         e.restart(best.cost);
-        match lazy::search(e, Some(weights.next().unwrap_or(last))) {
+        let outcome = lazy::search(e, Some(weights.next().unwrap_or(last)));
+        match e.settled(outcome) {
             Outcome::Solved(id) => {
                 let plan = e.extract(id)?;
                 if plan.cost >= best.cost {

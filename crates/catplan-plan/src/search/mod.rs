@@ -616,9 +616,18 @@ impl<'p, 'c> Engine<'p, 'c> {
         self.heuristic.action_of(rule, images, self.facts[parent as usize].as_ref(), self.problem)
     }
 
+    /// The outcome as it stands: a queue that ran empty after an expansion a limit cut short
+    /// has not shown that no plan exists (the successors not made may lead to one).
+    pub(crate) fn settled(&self, outcome: Outcome) -> Outcome {
+        match (outcome, self.pending_limit) {
+            (Outcome::Unsolvable, Some(k)) => Outcome::Limit(k),
+            (o, _) => o,
+        }
+    }
+
     /// Turns the loop's outcome into a result: extracts and replays the plan, fills the stats.
     fn finish(self, outcome: Outcome) -> Result<SearchResult, PlanError> {
-        let (status, limit, plan) = match outcome {
+        let (status, limit, plan) = match self.settled(outcome) {
             Outcome::Solved(id) => (Status::Solved, None, Some(self.extract(id)?)),
             Outcome::Unsolvable => (Status::Unsolvable, None, None),
             Outcome::Limit(k) => (Status::Limit, Some(k), None),
