@@ -14,33 +14,9 @@ mod common;
 
 /// Power flows from a source along wires; a node no power reaches is dark (a negation in the
 /// stratum above). `light` reads a derived fact, `wire` and `cut` change what it is derived from.
-const GRID: &str = r#"
-schema Grid {
-  ob Node, Wire, Source, Powered, Lit, Dark
-  hom from, to : Wire -> Node
-  hom source : Source -> Node
-  hom powered : Powered -> Node
-  hom lit : Lit -> Node
-  hom dark : Dark -> Node
-  unique Wire(from, to)
-  unique Powered(powered)
-  unique Lit(lit)
-  unique Dark(dark)
-  derived Powered {
-    keep { s : Source }
-    add { p : Powered { powered = s.source } }
-  }
-  derived Powered {
-    keep { w : Wire; p : Powered { powered = w.from } }
-    add { q : Powered { powered = w.to } }
-  }
-  derived Dark {
-    keep { n : Node }
-    forbid { p : Powered { powered = n } }
-    add { d : Dark { dark = n } }
-  }
-}
-
+const GRID: &str = concat!(
+    include_str!("../../../examples/grid/grid.cat"),
+    r#"
 instance start : Grid {
   s, a, b, c : Node
   src : Source { source = s }
@@ -64,7 +40,8 @@ rule light : Grid {
   forbid { l : Lit { lit = n } }
   add { l : Lit { lit = n } }
 }
-"#;
+"#
+);
 
 fn step(rule: &str, b: &[(&str, &str)]) -> PlanStep {
     let bindings = Bindings(b.iter().map(|(g, e)| (g.to_string(), e.to_string())).collect());

@@ -7,32 +7,9 @@ use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig};
 
 /// Power flows from sources along wires (recursion); a node is dark where none arrives
 /// (negation of the lower stratum).
-const GRID: &str = "schema Grid {
-  ob Node, Wire, Source, Powered, Lit, Dark
-  hom from, to : Wire -> Node
-  hom source : Source -> Node
-  hom powered : Powered -> Node
-  hom lit : Lit -> Node
-  hom dark : Dark -> Node
-  unique Wire(from, to)
-  unique Powered(powered)
-  unique Lit(lit)
-  unique Dark(dark)
-  derived Powered {
-    keep { s : Source }
-    add { p : Powered { powered = s.source } }
-  }
-  derived Powered {
-    keep { w : Wire; p : Powered { powered = w.from } }
-    add { q : Powered { powered = w.to } }
-  }
-  derived Dark {
-    keep { n : Node }
-    forbid { p : Powered { powered = n } }
-    add { d : Dark { dark = n } }
-  }
-}
-
+const GRID: &str = concat!(
+    include_str!("../../../examples/grid/grid.cat"),
+    "
 instance start : Grid {
   s, a, b, c : Node
   src : Source { source = s }
@@ -50,7 +27,8 @@ rule switch_on : Grid {
   keep { n : Node; p : Powered { powered = n } }
   add { l : Lit { lit = n } }
 }
-";
+"
+);
 
 fn codes(text: &str) -> Vec<&'static str> {
     load_source("t.cat", text).diagnostics.iter().map(|d| d.code).collect()

@@ -300,33 +300,9 @@ fn export_writes_an_instance_catplan_reads_back() {
 }
 
 /// Power along wires (a derived relation and a negation above it), lamps lit where power is.
-const GRID: &str = r#"
-schema Grid {
-  ob Node, Wire, Source, Powered, Lit, Dark
-  hom from, to : Wire -> Node
-  hom source : Source -> Node
-  hom powered : Powered -> Node
-  hom lit : Lit -> Node
-  hom dark : Dark -> Node
-  unique Wire(from, to)
-  unique Powered(powered)
-  unique Lit(lit)
-  unique Dark(dark)
-  derived Powered {
-    keep { s : Source }
-    add { p : Powered { powered = s.source } }
-  }
-  derived Powered {
-    keep { w : Wire; p : Powered { powered = w.from } }
-    add { q : Powered { powered = w.to } }
-  }
-  derived Dark {
-    keep { n : Node }
-    forbid { p : Powered { powered = n } }
-    add { d : Dark { dark = n } }
-  }
-}
-
+const GRID: &str = concat!(
+    include_str!("../../../examples/grid/grid.cat"),
+    r#"
 instance start : Grid {
   s, a, b, c : Node
   src : Source { source = s }
@@ -356,7 +332,8 @@ problem powered : Grid {
   rules wire, light
   goal { x, y, z : Node; p1 : Powered { powered = x }; p2 : Powered { powered = y }; p3 : Powered { powered = z } }
 }
-"#;
+"#
+);
 
 #[test]
 fn derived_relations_are_loaded_recomputed_by_steps_and_checked() {

@@ -8,7 +8,11 @@ use catplan_lang::Loaded;
 
 /// Loads `.cat` text written to a scratch file `name.cat`; it must have no errors.
 pub fn load_text(name: &str, text: &str) -> Loaded {
-    let dir = std::env::temp_dir().join(format!("catplan-db-cat-{}", std::process::id()));
+    // (A file per call: tests run in parallel, and two writing one file made one of them read
+    // it half-written.)
+    static CALLS: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let call = CALLS.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let dir = std::env::temp_dir().join(format!("catplan-db-cat-{}-{call}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let path = dir.join(format!("{name}.cat"));
     std::fs::write(&path, text).unwrap();

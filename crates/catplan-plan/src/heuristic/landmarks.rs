@@ -6,9 +6,9 @@
 //! the vase) still counts as reached: counting only what holds now would punish progress.
 //!
 //! Without orderings the landmarks are the facts of Zhu and Givan's label propagation
-//! ([`Relaxation::landmark_facts`]). LAMA's search counts Richter, Helmert and Westphal's
-//! landmarks ([`rhw`]), disjunctive ones included (reached where any of their facts holds),
-//! with their greedy-necessary and reasonable orderings ([`orders`]), counted as Fast
+//! (`Relaxation::landmark_facts`). LAMA's search counts Richter, Helmert and Westphal's
+//! landmarks (`rhw`), disjunctive ones included (reached where any of their facts holds),
+//! with their greedy-necessary and reasonable orderings (`orders`), counted as Fast
 //! Downward's `landmark_sum` does: a landmark is needed while it is not reached, where it does
 //! not hold and the goal needs it or it is greedy-necessarily before one not reached, and
 //! while a landmark reasonably ordered before it is not reached; once needed it stays so until
