@@ -10,7 +10,7 @@
 mod pddl_support;
 
 use catplan_io::pddl::load;
-use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig, Status};
+use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig};
 use pddl_support::*;
 use std::path::{Path, PathBuf};
 
@@ -132,36 +132,9 @@ fn a_when_inside_a_when_conjoins_the_conditions() {
     }
 }
 
-fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
-    let (dp, pp) = (scratch("domain.pddl"), scratch("problem.pddl"));
-    std::fs::write(&dp, d).expect("write");
-    std::fs::write(&pp, p).expect("write");
-    (dp, pp)
-}
-
 #[test]
 fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
-    let (val, fd) = (validate_tool(), fast_downward_tool());
-    for (name, p, optimal) in hand_made() {
-        let task = load(FORMS, &p).unwrap_or_else(|e| panic!("{name}: {}", e.render("forms.pddl", FORMS)));
-        let (dp, pp) = files(FORMS, &p);
-        for (a, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Bfs, HeuristicKind::Blind)] {
-            for ground in [true, false] {
-                let what = format!("{name} {a:?}/{h:?} ground={ground}");
-                let r = run_on(&task, a, h, ground, 60);
-                assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
-                if optimal.is_some() {
-                    check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
-                } else {
-                    assert_eq!(r.status, Status::Unsolvable, "{what}");
-                }
-            }
-        }
-        if let Some(fd) = &fd {
-            let fd_cost = fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan) as f64);
-            assert_eq!(fd_cost, optimal, "{name}: Fast Downward's optimal cost");
-        }
-    }
+    hand_made_costs_agree("forms.pddl", FORMS, hand_made());
 }
 
 #[test]

@@ -189,3 +189,39 @@ pub fn check_plan(
         val_check(val, files.0, files.1, &ipc).unwrap_or_else(|e| panic!("{what}: {e}"));
     }
 }
+
+/// Writes a domain and a problem text to scratch files (for VAL and Fast Downward).
+pub fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
+    let (dp, pp) = (scratch("domain.pddl"), scratch("problem.pddl"));
+    std::fs::write(&dp, d).expect("write");
+    std::fs::write(&pp, p).expect("write");
+    (dp, pp)
+}
+
+/// Each problem `(name, text, optimal cost or None for unsolvable)` of `domain` (shown as
+/// `file`) plans its hand-worked optimal cost under A*/hmax and BFS, on the ground form and
+/// on C-sets, every plan checked (VAL where set), and Fast Downward's optimal cost agrees.
+pub fn hand_made_costs_agree<N: std::fmt::Display>(file: &str, domain: &str, problems: Vec<(N, String, Option<f64>)>) {
+    use catplan_plan::{Algorithm, HeuristicKind, Status};
+    let (val, fd) = (validate_tool(), fast_downward_tool());
+    for (name, p, optimal) in problems {
+        let task = catplan_io::pddl::load(domain, &p).unwrap_or_else(|e| panic!("{name}: {}", e.render(file, domain)));
+        let (dp, pp) = files(domain, &p);
+        for (a, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Bfs, HeuristicKind::Blind)] {
+            for ground in [true, false] {
+                let what = format!("{name} {a:?}/{h:?} ground={ground}");
+                let r = run_on(&task, a, h, ground, 60);
+                assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
+                if optimal.is_some() {
+                    check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
+                } else {
+                    assert_eq!(r.status, Status::Unsolvable, "{what}");
+                }
+            }
+        }
+        if let Some(fd) = &fd {
+            let fd_cost = fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan) as f64);
+            assert_eq!(fd_cost, optimal, "{name}: Fast Downward's optimal cost");
+        }
+    }
+}
