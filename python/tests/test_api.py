@@ -194,10 +194,14 @@ def test_pddl_problems_plan_and_print_ground_actions():
 
 
 def test_unsupported_pddl_is_an_elaboration_error_at_its_place():
-    # A `forall` effect is a rule's forall block; one inside a `when` is not translated.
+    # A `forall` effect is a rule's forall block, also inside a `when`; a numeric effect that
+    # is not a cost is not translated.
     catplan.load_pddl(SWITCHES_DOMAIN.replace(":effect (on ?s)", ":effect (forall (?t - switch) (on ?t))"), SWITCHES_PROBLEM)
-    domain = SWITCHES_DOMAIN.replace(":effect (on ?s)", ":effect (when (on ?s) (forall (?t - switch) (on ?t)))")
-    with pytest.raises(catplan.ElaborationError, match=r"<domain>:5:\d+: .*forall"):
+    catplan.load_pddl(SWITCHES_DOMAIN.replace(":effect (on ?s)", ":effect (when (on ?s) (forall (?t - switch) (on ?t)))"),
+                      SWITCHES_PROBLEM)
+    domain = SWITCHES_DOMAIN.replace("(:predicates (on ?s - switch))", "(:predicates (on ?s - switch)) (:functions (fuel))")
+    domain = domain.replace(":effect (on ?s)", ":effect (when (on ?s) (increase (fuel) 1))")
+    with pytest.raises(catplan.ElaborationError, match=r"<domain>:5:\d+: numeric effects"):
         catplan.load_pddl(domain, SWITCHES_PROBLEM)
     with pytest.raises(catplan.ParseError, match=r"<problem>:"):
         catplan.load_pddl(SWITCHES_DOMAIN, "(define (problem")
