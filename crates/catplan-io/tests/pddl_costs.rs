@@ -82,14 +82,6 @@ fn ipc_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/benchmarks/ipc")
 }
 
-/// Writes a task's texts to scratch files (for VAL and Fast Downward).
-fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
-    let (dp, pp) = (scratch("domain.pddl"), scratch("problem.pddl"));
-    std::fs::write(&dp, d).expect("write");
-    std::fs::write(&pp, p).expect("write");
-    (dp, pp)
-}
-
 /// VAL's metric value of a plan it accepts (`Final value: N`).
 fn val_value(val: &Path, d: &Path, p: &Path, plan: &str) -> f64 {
     val_check(val, d, p, plan).unwrap_or_else(|e| panic!("{e}"));

@@ -7,7 +7,7 @@
 mod pddl_support;
 
 use catplan_io::pddl::{load, PddlTask};
-use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig, Status};
+use catplan_plan::{plan, Algorithm, HeuristicKind, SearchConfig};
 use pddl_support::*;
 use std::path::{Path, PathBuf};
 
@@ -55,13 +55,6 @@ fn hand_made() -> Vec<(String, String, Option<f64>)> {
     ]
 }
 
-fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
-    let (dp, pp) = (scratch("domain.pddl"), scratch("problem.pddl"));
-    std::fs::write(&dp, d).expect("write");
-    std::fs::write(&pp, p).expect("write");
-    (dp, pp)
-}
-
 fn run(task: &PddlTask, a: Algorithm, h: HeuristicKind, secs: u64) -> catplan_plan::SearchResult {
     run_on(task, a, h, true, secs)
 }
@@ -78,16 +71,7 @@ fn hand_made_optimal_costs_agree_with_fast_downward_and_val() {
             (Algorithm::Astar, HeuristicKind::Blind),
         ];
         assert_eq!(catplan_plan::ground::obstacle(&task.problem), None, "{name}: derived relations ground");
-        for ((a, h), ground) in configs.into_iter().flat_map(|c| [(c, true), (c, false)]) {
-            let what = format!("{name} {a:?}/{h:?} ground={ground}");
-            let r = run_on(&task, a, h, ground, 60);
-            assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
-            if optimal.is_some() {
-                check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
-            } else {
-                assert_eq!(r.status, Status::Unsolvable, "{what}");
-            }
-        }
+        optimal_on_both_forms(&task, &configs, optimal, (&dp, &pp), val.as_deref(), &name);
         // The satisficing default finds a plan where there is one.
         let r = run(&task, Algorithm::LazyGbfs, HeuristicKind::HFF, 60);
         assert_eq!(r.solved(), optimal.is_some(), "{name} lazy-gbfs/hff: {:?}", r.status);

@@ -202,26 +202,38 @@ pub fn files(d: &str, p: &str) -> (PathBuf, PathBuf) {
 /// `file`) plans its hand-worked optimal cost under A*/hmax and BFS, on the ground form and
 /// on C-sets, every plan checked (VAL where set), and Fast Downward's optimal cost agrees.
 pub fn hand_made_costs_agree<N: std::fmt::Display>(file: &str, domain: &str, problems: Vec<(N, String, Option<f64>)>) {
-    use catplan_plan::{Algorithm, HeuristicKind, Status};
+    use catplan_plan::{Algorithm, HeuristicKind};
     let (val, fd) = (validate_tool(), fast_downward_tool());
     for (name, p, optimal) in problems {
         let task = catplan_io::pddl::load(domain, &p).unwrap_or_else(|e| panic!("{name}: {}", e.render(file, domain)));
         let (dp, pp) = files(domain, &p);
-        for (a, h) in [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Bfs, HeuristicKind::Blind)] {
-            for ground in [true, false] {
-                let what = format!("{name} {a:?}/{h:?} ground={ground}");
-                let r = run_on(&task, a, h, ground, 60);
-                assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
-                if optimal.is_some() {
-                    check_plan(&task, &r, (&dp, &pp), val.as_deref(), &what);
-                } else {
-                    assert_eq!(r.status, Status::Unsolvable, "{what}");
-                }
-            }
-        }
+        let configs = [(Algorithm::Astar, HeuristicKind::HMax), (Algorithm::Bfs, HeuristicKind::Blind)];
+        optimal_on_both_forms(&task, &configs, optimal, (&dp, &pp), val.as_deref(), &name.to_string());
         if let Some(fd) = &fd {
             let fd_cost = fd_search(fd, &dp, &pp).map(|plan| plan_cost(&plan) as f64);
             assert_eq!(fd_cost, optimal, "{name}: Fast Downward's optimal cost");
+        }
+    }
+}
+
+/// Each optimal search of `configs` on the ground form and on C-sets finds `optimal` (a plan,
+/// checked, VAL where set) or proves the task unsolvable.
+pub fn optimal_on_both_forms(
+    task: &catplan_io::pddl::PddlTask,
+    configs: &[(catplan_plan::Algorithm, catplan_plan::HeuristicKind)],
+    optimal: Option<f64>,
+    files: (&Path, &Path),
+    val: Option<&Path>,
+    name: &str,
+) {
+    for (&(a, h), ground) in configs.iter().flat_map(|c| [(c, true), (c, false)]) {
+        let what = format!("{name} {a:?}/{h:?} ground={ground}");
+        let r = run_on(task, a, h, ground, 60);
+        assert_eq!(r.cost, optimal, "{what}: {:?}", r.status);
+        if optimal.is_some() {
+            check_plan(task, &r, files, val, &what);
+        } else {
+            assert_eq!(r.status, catplan_plan::Status::Unsolvable, "{what}");
         }
     }
 }
